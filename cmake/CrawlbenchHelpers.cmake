@@ -1,0 +1,36 @@
+# crawlbench_library(NAME SOURCES ... DEPS ...): one static library per layer of DESIGN.md.
+function(crawlbench_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(crawlbench_${name} STATIC ${ARG_SOURCES})
+  add_library(crawlbench::${name} ALIAS crawlbench_${name})
+  target_include_directories(crawlbench_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(crawlbench_${name} PUBLIC ${ARG_DEPS} PRIVATE crawlbench_options)
+endfunction()
+
+# crawlbench_test(NAME SOURCE LABEL DEPS ...): one line per test program; LABEL is unit,
+# integration or slow. Tests find the repository's data through CRAWLBENCH_SOURCE_DIR.
+function(crawlbench_test name)
+  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;DEPS" ${ARGN})
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL unit)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main
+                                        crawlbench_options)
+  target_compile_definitions(${name} PRIVATE
+    CRAWLBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CRAWLBENCH_BINARY="$<TARGET_FILE:crawlbench>")
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 600)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# crawlbench_benchmark(NAME SOURCES ... DEPS ...): a Google Benchmark program under tests/bench.
+function(crawlbench_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark crawlbench_options)
+  target_compile_definitions(${name} PRIVATE CRAWLBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()

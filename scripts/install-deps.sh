@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package crawlbench needs to build, test and report.
+# This is the one place that lists them. Safe to run again: apt-get skips what is present.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake pkg-config git clang-format
+  # physics, geometry, models
+  libbullet-dev libbullet-extras-dev libeigen3-dev liburdfdom-dev liburdfdom-headers-dev
+  libassimp-dev libembree-dev
+  # configuration, CLI, outputs
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libsqlite3-dev libpng-dev
+  # parallelism
+  libtbb-dev libopenmpi-dev openmpi-bin
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # reports
+  python3 python3-matplotlib python3-numpy
+)
+
+if [[ $(id -u) -ne 0 ]]; then
+  sudo=sudo
+else
+  sudo=
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "install-deps: all ${#packages[@]} packages present" >&2
+  exit 0
+fi
+
+echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -q
+$sudo apt-get install -y -q --no-install-recommends "${missing[@]}"

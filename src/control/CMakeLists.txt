@@ -1,0 +1,3 @@
+crawlbench_library(control
+  SOURCES kanazawa_params.cpp
+  DEPS crawlbench::core)

@@ -1,0 +1,33 @@
+#pragma once
+/// The geometry of one terrain: a static triangle mesh in the world frame W, shared read-only by
+/// the Bullet world, the Embree scene, the oracle map and the metrics (model side of the
+/// model/data split: generated once per trial, never modified after).
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/frames.hpp"
+
+namespace crawlbench::terrain {
+
+/// A rigid piece of debris that the simulation may move (rubble with loose pieces). Its
+/// triangles are in the piece's own frame P; X_WP is where it starts.
+struct LoosePiece {
+  std::vector<core::Vec3> vertices_P;              ///< (n_vertices), convex hull points
+  std::vector<std::array<uint32_t, 3>> triangles;  ///< indices into vertices_P
+  core::Pose X_WP = core::Pose::Identity();        ///< initial pose in W
+  double mass_kg = 1.0;                            ///< > 0
+};
+
+/// Triangles with outward normals (counter-clockwise seen from outside, right-hand rule),
+/// including a ground plane that extends beyond the course.
+struct TerrainMesh {
+  std::vector<core::Vec3> vertices_W;              ///< (n_vertices), metres, frame W
+  std::vector<std::array<uint32_t, 3>> triangles;  ///< (n_triangles), indices into vertices_W
+  std::vector<LoosePiece> loose_pieces;            ///< movable debris; empty for static terrain
+  std::string description;                         ///< what it is, for logs and reports
+};
+
+}  // namespace crawlbench::terrain

@@ -1,0 +1,12 @@
+# Tests mirror src/ one to one: src/<layer>/foo.cpp is tested by tests/<layer>/foo_test.cpp.
+# Labels: unit (fast, no physics), integration (a few seconds of physics or a CLI run),
+# slow (studies; opt-in with `ctest -L slow`). The default run (README) excludes slow.
+foreach(layer core terrain robot sim sensors perception control harness app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    add_subdirectory(${layer})
+  endif()
+endforeach()
+if(CRAWLBENCH_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

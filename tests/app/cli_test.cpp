@@ -1,0 +1,155 @@
+// Runs the crawlbench binary as a user would and checks its output and exit codes.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct CommandRun {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+CommandRun run(const std::string& arguments) {
+  const std::string command = std::string(CRAWLBENCH_BINARY) + " " + arguments + " 2>&1";
+  CommandRun result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return result;
+  std::array<char, 4096> buffer{};
+  size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.output.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  std::filesystem::path dir_ = std::filesystem::temp_directory_path() /
+                               ("crawlbench_cli_test_" + std::to_string(::getpid()));
+  void SetUp() override { std::filesystem::create_directories(dir_); }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& bytes) {
+    std::ofstream(dir_ / name, std::ios::binary) << bytes;
+    return (dir_ / name).string();
+  }
+};
+
+TEST_F(CliTest, HelpExplainsCommandsAndExitCodes) {
+  const CommandRun r = run("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* word : {"version", "list", "validate", "Exit codes", "2 bad usage"}) {
+    EXPECT_TRUE(contains(r.output, word)) << word << " missing from:\n" << r.output;
+  }
+}
+
+TEST_F(CliTest, EverySubcommandHasHelpThatNamesItsOptions) {
+  EXPECT_TRUE(contains(run("list --help").output, "--json"));
+  const CommandRun validate = run("validate --help");
+  EXPECT_EQ(validate.exit_code, 0);
+  EXPECT_TRUE(contains(validate.output, "--kind"));
+  EXPECT_TRUE(contains(validate.output, "FILE"));
+  EXPECT_EQ(run("version --help").exit_code, 0);
+}
+
+TEST_F(CliTest, BadUsageExitsTwo) {
+  EXPECT_EQ(run("").exit_code, 2);
+  EXPECT_EQ(run("no-such-command").exit_code, 2);
+  EXPECT_EQ(run("validate").exit_code, 2);
+  EXPECT_EQ(run("list --no-such-flag").exit_code, 2);
+}
+
+TEST_F(CliTest, VersionPrintsPrecision) {
+  const CommandRun r = run("version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "crawlbench "));
+  EXPECT_TRUE(contains(r.output, "bullet precision: double"));
+}
+
+TEST_F(CliTest, ListShowsConfigKinds) {
+  const CommandRun r = run("list");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "controller"));
+  EXPECT_EQ(run("list --json").output.front(), '[');
+}
+
+TEST_F(CliTest, ShippedConfigsAreValid) {
+  const CommandRun r = run("validate " + std::string(CRAWLBENCH_SOURCE_DIR) +
+                           "/configs/controllers/kanazawa2025.yaml");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, ": ok"));
+}
+
+// The Foundation acceptance case: one file with a misspelt key, a string where a number
+// belongs, a negative length and a syntax error; every problem is reported with its location.
+TEST_F(CliTest, ValidateReportsEveryProblemWithLocationAndKeyPath) {
+  const std::string file = write("bad.yaml",
+                                 "kind: controller\n"
+                                 "type: kanazawa2025\n"
+                                 "kinematics:\n"
+                                 "  body_lenght_m: 0.45\n"
+                                 "  flipper_length_m: abc\n"
+                                 "  pulley_radius_m: -0.08\n"
+                                 "grid_map:\n"
+                                 "  resolution_m: [0.04\n"
+                                 "pose_control:\n"
+                                 "  alpha_pitch: 0.1\n");
+  const CommandRun r = run("validate " + file);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, file + ":4:3: error: kinematics.body_lenght_m: unknown key "
+                                        "'body_lenght_m' (did you mean 'body_length_m'?)"))
+      << r.output;
+  EXPECT_TRUE(contains(r.output, file + ":5:21: error: kinematics.flipper_length_m: expected a "
+                                        "number > 0, found 'abc'"))
+      << r.output;
+  EXPECT_TRUE(contains(r.output, file + ":6:20: error: kinematics.pulley_radius_m: expected a "
+                                        "number > 0, found -0.08"))
+      << r.output;
+  EXPECT_TRUE(contains(r.output, "YAML syntax error")) << r.output;
+  EXPECT_TRUE(contains(r.output, "the problem starts on line 8")) << r.output;
+  EXPECT_TRUE(contains(r.output, "4 problems")) << r.output;
+}
+
+TEST_F(CliTest, ValidateUnknownKindSuggests) {
+  const CommandRun r = run("validate " + write("k.yaml", "kind: controler\n"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.output, "did you mean 'controller'")) << r.output;
+}
+
+TEST_F(CliTest, ValidateWithoutKindAsksForIt) {
+  const CommandRun r = run("validate " + write("k.yaml", "a: 1\n"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.output, "--kind")) << r.output;
+}
+
+TEST_F(CliTest, ValidateEmptyBinaryAndMissingFiles) {
+  const std::string empty = write("empty.yaml", "");
+  const std::string binary = write("binary.yaml", std::string("\x89PNG\r\n\x1a\n\0\0\0", 11));
+  const std::string missing = (dir_ / "missing.yaml").string();
+  const CommandRun r = run("validate " + empty + " " + binary + " " + missing);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.output, empty + ": error: the file is empty")) << r.output;
+  EXPECT_TRUE(contains(r.output, binary + ": error: not a YAML text file")) << r.output;
+  EXPECT_TRUE(contains(r.output, missing + ": error: cannot read the file: it does not exist"))
+      << r.output;
+  EXPECT_FALSE(contains(r.output, "internal error")) << r.output;
+}
+
+TEST_F(CliTest, ValidateDirectoryIsAnError) {
+  const CommandRun r = run("validate " + dir_.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.output, "directory")) << r.output;
+}
+
+}  // namespace

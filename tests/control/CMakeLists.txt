@@ -1,0 +1,1 @@
+crawlbench_test(kanazawa_params_test SOURCES kanazawa_params_test.cpp DEPS crawlbench::control)
