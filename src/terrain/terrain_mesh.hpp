@@ -28,6 +28,11 @@ struct TerrainMesh {
   std::vector<std::array<uint32_t, 3>> triangles;  ///< (n_triangles), indices into vertices_W
   std::vector<LoosePiece> loose_pieces;            ///< movable debris; empty for static terrain
   std::string description;                         ///< what it is, for logs and reports
+  /// Where the course ends along +x in W, metres: the features lie in x in [0, course_length_m]
+  /// and flat ground at the exit level follows for at least 3 m. Set by the generators.
+  double course_length_m = 0.0;
+  /// Half the width of the course across y in W, metres (features lie within |y| <= this).
+  double course_half_width_m = 0.0;
 };
 
 }  // namespace crawlbench::terrain

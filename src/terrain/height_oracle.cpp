@@ -1,0 +1,149 @@
+#include "terrain/height_oracle.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace crawlbench::terrain {
+namespace {
+
+// Points this close (metres) outside a triangle's projection still count as inside, so a query
+// exactly on a shared edge is never lost between two triangles.
+constexpr double kEdgeSlack = 1e-9;
+// Triangles whose x-y projection is thinner than this are vertical: they hold no height.
+constexpr double kMinProjectedDoubleArea = 1e-14;
+constexpr double kMinRelativeNormalZ = 1e-12;
+constexpr int kMaxBuckets = 4'000'000;
+
+}  // namespace
+
+HeightOracle::HeightOracle(const TerrainMesh& mesh, double cell_m) {
+  double lo_x = std::numeric_limits<double>::infinity();
+  double lo_y = lo_x;
+  double hi_x = -lo_x;
+  double hi_y = -lo_x;
+  std::vector<std::array<double, 4>> boxes;  // x-y bounds of each kept facet
+  for (const auto& t : mesh.triangles) {
+    const core::Vec3& p0 = mesh.vertices_W[t[0]];
+    const core::Vec3& p1 = mesh.vertices_W[t[1]];
+    const core::Vec3& p2 = mesh.vertices_W[t[2]];
+    const core::Vec3 n = (p1 - p0).cross(p2 - p0);
+    if (std::abs(n.z()) < kMinProjectedDoubleArea ||
+        std::abs(n.z()) < kMinRelativeNormalZ * n.norm()) {
+      continue;
+    }
+    Facet f;
+    f.z_lo = std::min({p0.z(), p1.z(), p2.z()});
+    f.z_hi = std::max({p0.z(), p1.z(), p2.z()});
+    f.a = -n.x() / n.z();
+    f.b = -n.y() / n.z();
+    f.c = p0.z() - f.a * p0.x() - f.b * p0.y();
+    const double orientation = n.z() > 0 ? 1.0 : -1.0;  // counter-clockwise seen from above?
+    const core::Vec3* p[3] = {&p0, &p1, &p2};
+    for (int e = 0; e < 3; ++e) {
+      const core::Vec3& s = *p[e];
+      const core::Vec3& q = *p[(e + 1) % 3];
+      // Inward normal of edge s->q of a counter-clockwise triangle: (-dy, dx).
+      double nx = -(q.y() - s.y()) * orientation;
+      double ny = (q.x() - s.x()) * orientation;
+      const double len = std::hypot(nx, ny);
+      nx /= len;
+      ny /= len;
+      f.edge[e][0] = nx;
+      f.edge[e][1] = ny;
+      f.edge[e][2] = -(nx * s.x() + ny * s.y());
+    }
+    facets_.push_back(f);
+    const double bx0 = std::min({p0.x(), p1.x(), p2.x()});
+    const double bx1 = std::max({p0.x(), p1.x(), p2.x()});
+    const double by0 = std::min({p0.y(), p1.y(), p2.y()});
+    const double by1 = std::max({p0.y(), p1.y(), p2.y()});
+    boxes.push_back({bx0, bx1, by0, by1});
+    lo_x = std::min(lo_x, bx0);
+    hi_x = std::max(hi_x, bx1);
+    lo_y = std::min(lo_y, by0);
+    hi_y = std::max(hi_y, by1);
+  }
+  if (facets_.empty()) {
+    nx_ = ny_ = 0;
+    bucket_start_.assign(1, 0);
+    return;
+  }
+  const double span_x = std::max(hi_x - lo_x, 1e-6);
+  const double span_y = std::max(hi_y - lo_y, 1e-6);
+  if (!(cell_m > 0)) {
+    // Aim at a few small facets per bucket; big ones (the ground) fall in many buckets anyway.
+    double small_area = 0.0;
+    size_t small = 0;
+    for (const auto& b : boxes) {
+      const double area = (b[1] - b[0]) * (b[3] - b[2]);
+      if (area < 1.0) {
+        small_area += area;
+        ++small;
+      }
+    }
+    const double mean = small > 0 ? small_area / static_cast<double>(small) : 1.0;
+    cell_m = std::clamp(2.0 * std::sqrt(mean), 0.02, 1.0);
+  }
+  while (std::ceil(span_x / cell_m) * std::ceil(span_y / cell_m) > kMaxBuckets) cell_m *= 1.5;
+  cell_m_ = cell_m;
+  inv_cell_ = 1.0 / cell_m;
+  min_x_ = lo_x - 1e-9;
+  min_y_ = lo_y - 1e-9;
+  nx_ = std::max(1, static_cast<int>(std::ceil((hi_x + 1e-9 - min_x_) * inv_cell_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((hi_y + 1e-9 - min_y_) * inv_cell_)));
+
+  const auto cell_range = [&](double lo, double hi, double origin, int n) {
+    const double s = kEdgeSlack + 1e-12;
+    int a = static_cast<int>(std::floor((lo - s - origin) * inv_cell_));
+    int b = static_cast<int>(std::floor((hi + s - origin) * inv_cell_));
+    return std::pair<int, int>(std::clamp(a, 0, n - 1), std::clamp(b, 0, n - 1));
+  };
+  // Two passes (count, then fill): a compact bucket table with no per-bucket allocation.
+  std::vector<uint32_t> count(static_cast<size_t>(nx_) * ny_ + 1, 0);
+  for (const auto& b : boxes) {
+    auto [i0, i1] = cell_range(b[0], b[1], min_x_, nx_);
+    auto [j0, j1] = cell_range(b[2], b[3], min_y_, ny_);
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) ++count[static_cast<size_t>(j) * nx_ + i];
+    }
+  }
+  bucket_start_.assign(count.size(), 0);
+  uint32_t total = 0;
+  for (size_t k = 0; k + 1 < count.size(); ++k) {
+    bucket_start_[k] = total;
+    total += count[k];
+  }
+  bucket_start_.back() = total;
+  bucket_facets_.resize(total);
+  std::vector<uint32_t> fill(bucket_start_.begin(), bucket_start_.end() - 1);
+  for (uint32_t f = 0; f < boxes.size(); ++f) {
+    auto [i0, i1] = cell_range(boxes[f][0], boxes[f][1], min_x_, nx_);
+    auto [j0, j1] = cell_range(boxes[f][2], boxes[f][3], min_y_, ny_);
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) bucket_facets_[fill[static_cast<size_t>(j) * nx_ + i]++] = f;
+    }
+  }
+}
+
+double HeightOracle::height_at(double x, double y) const {
+  double best = -std::numeric_limits<double>::infinity();
+  const double fx = (x - min_x_) * inv_cell_;
+  const double fy = (y - min_y_) * inv_cell_;
+  if (!(fx >= 0 && fy >= 0 && fx < nx_ && fy < ny_)) return best;
+  const size_t bucket = static_cast<size_t>(fy) * nx_ + static_cast<size_t>(fx);
+  for (uint32_t k = bucket_start_[bucket]; k < bucket_start_[bucket + 1]; ++k) {
+    const Facet& f = facets_[bucket_facets_[k]];
+    bool inside = true;
+    for (const auto& e : f.edge) {
+      if (e[0] * x + e[1] * y + e[2] < -kEdgeSlack) {
+        inside = false;
+        break;
+      }
+    }
+    if (inside) best = std::max(best, std::clamp(f.a * x + f.b * y + f.c, f.z_lo, f.z_hi));
+  }
+  return best;
+}
+
+}  // namespace crawlbench::terrain

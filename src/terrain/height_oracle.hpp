@@ -1,0 +1,53 @@
+#pragma once
+/// Exact height query of a terrain: h(x, y) = the highest surface point of the mesh above
+/// (x, y) in W, as a ray cast straight down from above would find it. Used by the oracle map
+/// source and the metrics, which ask thousands of points per control tick.
+
+#include <cstdint>
+#include <vector>
+
+#include "terrain/terrain_mesh.hpp"
+
+namespace crawlbench::terrain {
+
+/// Built once from a TerrainMesh (it keeps its own copy of what it needs; the mesh may go away).
+/// Triangles are sorted into a uniform x-y grid of buckets; a query visits one bucket and
+/// tests each triangle there (point in the triangle's x-y projection, then its plane's z).
+/// Vertical triangles (no x-y area) never give a height. Thread-safe for concurrent queries.
+class HeightOracle {
+ public:
+  /// `cell_m` is the bucket size in metres; 0 picks one from the mesh's triangle density.
+  explicit HeightOracle(const TerrainMesh& mesh, double cell_m = 0.0);
+
+  /// The highest surface z (metres, W) over (x, y) in W; -infinity where there is no surface.
+  double height_at(double x, double y) const;
+
+  /// The x-y bounds of the surface in W: [min_x, max_x] x [min_y, max_y].
+  double min_x() const { return min_x_; }
+  double min_y() const { return min_y_; }
+  double max_x() const { return min_x_ + nx_ * cell_m_; }
+  double max_y() const { return min_y_ + ny_ * cell_m_; }
+  double cell_m() const { return cell_m_; }
+
+ private:
+  // One non-vertical triangle: plane z = a x + b y + c, and its three edges as inward lines
+  // n_x x + n_y y + d >= 0 (normalised, so the slack is a distance in metres). z is clamped to
+  // [z_lo, z_hi], the triangle's own range, so steep facets cannot overshoot within the slack.
+  struct Facet {
+    double a, b, c;
+    double z_lo, z_hi;
+    double edge[3][3];
+  };
+
+  std::vector<Facet> facets_;
+  std::vector<uint32_t> bucket_start_;  // (nx * ny + 1), offsets into bucket_facets_
+  std::vector<uint32_t> bucket_facets_;
+  double min_x_ = 0.0;
+  double min_y_ = 0.0;
+  double cell_m_ = 1.0;
+  double inv_cell_ = 1.0;
+  int nx_ = 0;
+  int ny_ = 0;
+};
+
+}  // namespace crawlbench::terrain

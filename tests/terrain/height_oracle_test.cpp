@@ -1,0 +1,87 @@
+#include "terrain/height_oracle.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mesh_checks.hpp"
+#include "terrain/mesh_builder.hpp"
+
+namespace crawlbench::terrain {
+namespace {
+
+using core::Vec2;
+using core::Vec3;
+
+TEST(HeightOracle, EmptyMeshHasNoSurface) {
+  TerrainMesh mesh;
+  HeightOracle oracle(mesh);
+  EXPECT_TRUE(std::isinf(oracle.height_at(0, 0)));
+  EXPECT_LT(oracle.height_at(0, 0), 0);
+}
+
+TEST(HeightOracle, HighestOfStackedBoxes) {
+  TerrainMesh mesh;
+  add_box(mesh, Vec3(-5, -5, -1), Vec3(5, 5, 0));
+  add_box(mesh, Vec3(1, -1, -0.05), Vec3(2, 1, 0.3));
+  add_box(mesh, Vec3(1.5, -0.5, 0.3), Vec3(1.8, 0.5, 0.45));
+  HeightOracle oracle(mesh);
+  EXPECT_DOUBLE_EQ(oracle.height_at(0, 0), 0.0);
+  EXPECT_DOUBLE_EQ(oracle.height_at(1.2, 0.9), 0.3);
+  EXPECT_DOUBLE_EQ(oracle.height_at(1.6, 0.0), 0.45);
+  EXPECT_TRUE(std::isinf(oracle.height_at(6, 0)));
+  // Exactly on a shared edge the surface is still found.
+  EXPECT_DOUBLE_EQ(oracle.height_at(5, 5), 0.0);
+}
+
+TEST(HeightOracle, InclinedPlaneIsExact) {
+  TerrainMesh mesh;
+  const std::vector<double> xs = {0, 1, 2, 3};
+  const std::vector<double> ys = {-1, 0, 1};
+  std::vector<double> z;
+  for (double y : ys) {
+    for (double x : xs) z.push_back(0.5 * x - 0.25 * y + 1.0);
+  }
+  add_heightfield(mesh, xs, ys, z, -1.0);
+  HeightOracle oracle(mesh);
+  core::Rng rng(3);
+  for (int k = 0; k < 1000; ++k) {
+    const double x = rng.uniform(0, 3);
+    const double y = rng.uniform(-1, 1);
+    EXPECT_NEAR(oracle.height_at(x, y), 0.5 * x - 0.25 * y + 1.0, 1e-12);
+  }
+}
+
+TEST(HeightOracle, AgreesWithRayCastOnTiltedPrisms) {
+  TerrainMesh mesh;
+  add_box(mesh, Vec3(-3, -3, -1), Vec3(3, 3, 0));
+  core::Rng rng(11);
+  for (int k = 0; k < 40; ++k) {
+    const std::vector<Vec2> triangle = {Vec2(0, 0), Vec2(0.3, 0), Vec2(0.1, 0.2)};
+    const core::Pose X =
+        core::make_pose(Vec3(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(0, 0.5)),
+                        rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-3, 3));
+    add_prism(mesh, triangle, 0.25, X);
+  }
+  int mismatches = 0;
+  const double worst = testing::oracle_vs_ray_cast(mesh, 10000, 5, &mismatches);
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_LT(worst, 1e-3);
+}
+
+TEST(HeightOracle, BucketSizeDoesNotChangeAnswers) {
+  TerrainMesh mesh;
+  add_box(mesh, Vec3(-3, -3, -1), Vec3(3, 3, 0));
+  add_box(mesh, Vec3(0.1, 0.1, -0.1), Vec3(0.7, 0.3, 0.2));
+  HeightOracle fine(mesh, 0.01);
+  HeightOracle coarse(mesh, 2.0);
+  core::Rng rng(2);
+  for (int k = 0; k < 2000; ++k) {
+    const double x = rng.uniform(-3, 3);
+    const double y = rng.uniform(-3, 3);
+    EXPECT_EQ(fine.height_at(x, y), coarse.height_at(x, y));
+  }
+}
+
+}  // namespace
+}  // namespace crawlbench::terrain
