@@ -1,0 +1,47 @@
+# The paper's crawler (Kanazawa, Sato, Morita 2025): what the URDF cannot say.
+kind: robot
+urdf: crawler.urdf          # relative to this file
+
+# Belts: a link (and optionally some of its collision elements by name) whose surface is a
+# driven belt. axis is the belt's circulation axis in the link frame for a positive (forward)
+# belt speed: the belt surface at a contact moves along axis x n_out, n_out the robot's outward
+# normal there, so a belt under the robot moves backward and pushes the robot forward.
+# Flipper belts run with their side's main belt (the real robot drives them from the same
+# sprocket). Rear flipper frames are turned by pi about z, so their axis is -y.
+belts:
+  - {link: left_track,  side: left,  kind: main,    axis: [0, 1, 0]}
+  - {link: right_track, side: right, kind: main,    axis: [0, 1, 0]}
+  - {link: flipper_lf,  side: left,  kind: flipper, axis: [0, 1, 0]}
+  - {link: flipper_lb,  side: left,  kind: flipper, axis: [0, -1, 0]}
+  - {link: flipper_rf,  side: right, kind: flipper, axis: [0, 1, 0]}
+  - {link: flipper_rb,  side: right, kind: flipper, axis: [0, -1, 0]}
+
+tread_m: 0.34               # distance between left and right belt centre lines, > 0
+belt_speed_limit_mps: 1.0   # |belt speed| cap, > 0
+
+# Flipper joints in the order LF, LB, RF, RB. Positive angles raise the tip.
+flipper_joints: [lf_joint, lb_joint, rf_joint, rb_joint]
+flipper_limit_deg: 70       # symmetric joint limit, overrides the URDF's, in (0, 180]
+
+# Links that carry sensors (contacts on them are labelled "sensor").
+sensor_links: [lidar_link]
+lidar_link: lidar_link
+imu_link: imu_link
+
+# Controller kinematics, paper Table 1 (w_f read as 0.091 m, DESIGN.md).
+kinematics:
+  l_b_m: 0.45               # body length (pulley axis to pulley axis), > 0
+  w_b_m: 0.45               # body width, > 0
+  l_f_m: 0.29               # flipper length (joint axis to tip axis), > 0
+  w_f_m: 0.091              # flipper width used for map dilation, > 0
+  r_p_m: 0.082              # pulley radius, > 0
+
+# Flipper position control: tau = kp (theta* - theta) - kd theta_dot, sampled at rate_hz and held,
+# clamped to the URDF effort limit; the URDF velocity limit is enforced by the motor (an
+# implicit velocity constraint, like a gear motor's no-load speed). The URDF limits (100 N m,
+# 1.5 rad/s) stand for a 200 W brushless motor (~0.5 N m, 3000 rpm) behind a 1:200 harmonic
+# drive: 100 N m peak, 1.5 rad/s (86 deg/s) at the output.
+joint_pd:
+  rate_hz: 100              # PD sample rate, in (0, 2000]
+  kp_Nm_per_rad: 400        # >= 0
+  kd_Nms_per_rad: 12        # >= 0
