@@ -1,0 +1,2 @@
+crawlbench_library(sim SOURCES physics_config.cpp world.cpp DEPS
+                       crawlbench::core crawlbench::robot crawlbench::bullet Eigen3::Eigen)

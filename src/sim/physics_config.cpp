@@ -1,0 +1,26 @@
+#include "sim/physics_config.hpp"
+
+namespace crawlbench::sim {
+
+PhysicsConfig read_physics_config(const core::ConfigNode& node) {
+  using core::Range;
+  PhysicsConfig c;
+  node.read("dt_s", c.dt_s, Range::left_open(0.0, 0.02));
+  node.read("gravity_mps2", c.gravity_mps2, Range::closed(0.0, 50.0));
+  node.read("solver_iterations", c.solver_iterations, Range::closed(1, 1000));
+  node.read("erp", c.erp, Range::closed(0.0, 1.0));
+  node.read("split_impulse", c.split_impulse);
+  node.read("belt_friction", c.belt_friction, Range::closed(0.0, 5.0));
+  node.read("hull_friction", c.hull_friction, Range::closed(0.0, 5.0));
+  node.read("restitution", c.restitution, Range::closed(0.0, 1.0));
+  node.read("collision_margin_m", c.collision_margin_m, Range::left_open(0.0, 0.05));
+  node.read("slip_threshold_mps", c.slip_threshold_mps, Range::left_open(0.0, 1.0));
+  node.read("cross_slip_friction_scale", c.cross_slip_friction_scale, Range::closed(0.0, 1.0));
+  node.read("loose_piece_friction", c.loose_piece_friction, Range::closed(0.0, 5.0));
+  node.read("max_linear_speed_mps", c.max_linear_speed_mps, Range::positive());
+  node.read("max_angular_speed_radps", c.max_angular_speed_radps, Range::positive());
+  node.read("below_terrain_m", c.below_terrain_m, Range::positive());
+  return c;
+}
+
+}  // namespace crawlbench::sim

@@ -1,0 +1,38 @@
+#pragma once
+/// Physics settings of a world: time step, gravity, solver, contact and friction parameters,
+/// and the limits beyond which a world counts as diverged.
+
+#include "core/config_reader.hpp"
+
+namespace crawlbench::sim {
+
+struct PhysicsConfig {
+  /// Physics time step, s, in (0, 0.02]. 1/500 s: the convergence study
+  /// (tests/sim/convergence_study_test.cpp, `slow`) found pose and progress agree with 1/1000 s
+  /// within 2 mm / 0.2 deg over the acceptance manoeuvres; see the issue note.
+  double dt_s = 1.0 / 500.0;
+  double gravity_mps2 = 9.81;         ///< magnitude along -z of W, m/s^2, in [0, 50]
+  int solver_iterations = 50;         ///< sequential-impulse iterations, in [1, 1000]
+  double erp = 0.2;                   ///< contact error reduction, in [0, 1]
+  bool split_impulse = true;          ///< position correction without adding energy
+  double belt_friction = 0.8;         ///< Coulomb mu of belt-terrain contacts, in [0, 5]
+  double hull_friction = 0.5;         ///< mu of chassis, side-plate and sensor contacts, [0, 5]
+  double restitution = 0.0;           ///< of every robot contact, in [0, 1]
+  double collision_margin_m = 0.002;  ///< convex hull margin, m, in (0, 0.05]
+  /// A belt contact whose slip (belt-surface velocity minus ground velocity) exceeds this uses
+  /// friction aligned with the slip (round Coulomb cone); below it the belt grips. m/s, (0, 1].
+  double slip_threshold_mps = 0.005;
+  /// While a belt slides, the friction row across the slip is scaled by this (so the box cone
+  /// of Bullet's two rows approximates a round one), in [0, 1].
+  double cross_slip_friction_scale = 0.2;
+  double loose_piece_friction = 0.8;  ///< mu of loose debris with terrain, in [0, 5]
+  // Divergence: any of these ends the world with sim::DivergenceError.
+  double max_linear_speed_mps = 20.0;      ///< any robot body, m/s, > 0
+  double max_angular_speed_radps = 100.0;  ///< any robot body, rad/s, > 0
+  double below_terrain_m = 0.5;            ///< robot origin below the lowest terrain vertex, m, > 0
+};
+
+/// Reads a `physics:` block. Problems go to the document's diagnostics.
+PhysicsConfig read_physics_config(const core::ConfigNode& node);
+
+}  // namespace crawlbench::sim

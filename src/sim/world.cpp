@@ -1,0 +1,779 @@
+// The Bullet world of one crawler trial. Belt model: before every solve, each robot contact
+// point on a belt gets its friction directions and a target tangential velocity (the belt
+// speed along the belt), which btSequentialImpulseConstraintSolver honours with
+// SOLVER_ENABLE_FRICTION_DIRECTION_CACHING (DESIGN.md, "Belts in Bullet").
+#include "sim/world.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+
+namespace crawlbench::sim {
+
+namespace {
+
+btVector3 to_bt(const core::Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
+core::Vec3 to_eigen(const btVector3& v) { return core::Vec3(v.x(), v.y(), v.z()); }
+
+btTransform to_bt(const core::Pose& X) {
+  const core::Mat3 R = X.linear();
+  btMatrix3x3 basis(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1),
+                    R(2, 2));
+  return btTransform(basis, to_bt(X.translation()));
+}
+
+core::Pose to_pose(const btTransform& T) {
+  core::Pose X = core::Pose::Identity();
+  const btMatrix3x3& b = T.getBasis();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = b[r][c];
+  }
+  X.translation() = to_eigen(T.getOrigin());
+  return X;
+}
+
+bool finite(const btVector3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
+// Tags in btCollisionObject::getUserIndex2().
+constexpr int kTagRobot = 1;
+constexpr int kTagTerrain = 2;
+constexpr int kTagLoose = 3;
+
+// Bullet's hinge angle reads opposite to the URDF joint angle for our frame choice: with
+// useReferenceFrameA = false, getHingeAngle() = atan2(yB . xA, yB . yA) = -q when B is turned
+// by +q about A's z, and a positive motor velocity increases getHingeAngle() (DESIGN.md warns
+// of this; tests/sim/world_test.cpp pins it through link poses).
+constexpr double kHingeSign = -1.0;
+
+// A belt contact whose belt axis is this close to the contact normal is on the belt's side face.
+constexpr double kSideFaceCos = 0.7;
+
+}  // namespace
+
+const char* to_string(RobotPart part) {
+  switch (part) {
+    case RobotPart::kMainBelt:
+      return "main_belt";
+    case RobotPart::kFlipperBelt:
+      return "flipper_belt";
+    case RobotPart::kChassis:
+      return "chassis";
+    case RobotPart::kSensor:
+      return "sensor";
+    case RobotPart::kFlipperSide:
+      return "flipper_side";
+  }
+  return "?";
+}
+
+/// One child shape of a robot body's compound: where it came from and what it is.
+struct ChildInfo {
+  int link = -1;
+  int flipper = -1;  // 0..3 if the link belongs to a flipper body
+  int belt = -1;     // index into RobotModel::belts, or -1
+  bool main_belt = false;
+  bool sensor = false;
+  btVector3 axis_P{0, 1, 0};  // belt circulation axis in the body frame P
+  int side = 0;               // 0 left, 1 right
+};
+
+/// One rigid body of the robot: a set of links joined by fixed joints.
+struct BodyInfo {
+  int root_link = -1;
+  core::Pose X_GP = core::Pose::Identity();  // principal (Bullet body) frame P in group frame G
+  std::vector<ChildInfo> children;
+  std::unique_ptr<btCompoundShape> compound;
+  std::unique_ptr<btRigidBody> body;
+};
+
+struct HingeInfo {
+  int joint = -1;
+  int body_a = -1;
+  int body_b = -1;
+  std::unique_ptr<btHingeConstraint> hinge;
+  btJointFeedback feedback;
+  double lower = 0, upper = 0, effort = 0, velocity = 0;
+  bool limited = false;
+  double held_torque = 0.0;  // PD output held between PD samples
+};
+
+struct World::Impl {
+  class DynamicsWorld final : public btDiscreteDynamicsWorld {
+   public:
+    DynamicsWorld(btDispatcher* d, btBroadphaseInterface* b, btConstraintSolver* s,
+                  btCollisionConfiguration* c, Impl* owner)
+        : btDiscreteDynamicsWorld(d, b, s, c), owner_(owner) {}
+    void solveConstraints(btContactSolverInfo& info) override {
+      owner_->prepare_contacts();
+      btDiscreteDynamicsWorld::solveConstraints(info);
+    }
+    Impl* owner_;
+  };
+
+  robot::RobotModel model;
+  PhysicsConfig config;
+
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btDbvtBroadphase> broadphase;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+  std::unique_ptr<DynamicsWorld> world;
+
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;  // children of compounds, hulls
+  std::vector<BodyInfo> bodies;                           // robot bodies; 0 holds the root
+  std::vector<int> body_of_link;
+  std::vector<core::Pose> X_PL;  // link frame in its body's P frame
+  std::vector<HingeInfo> hinges;
+  std::vector<int> hinge_of_joint;  // -1 for fixed joints
+  std::array<int, 4> flipper_hinge = {-1, -1, -1, -1};
+  std::array<double, 4> flipper_targets = {0, 0, 0, 0};
+
+  // Terrain.
+  std::vector<btScalar> terrain_vertices;
+  std::vector<int> terrain_indices;
+  std::unique_ptr<btTriangleIndexVertexArray> terrain_array;
+  std::unique_ptr<btBvhTriangleMeshShape> terrain_shape;
+  std::unique_ptr<btRigidBody> terrain_body;
+  double terrain_min_z = 0;
+  std::vector<std::unique_ptr<btRigidBody>> loose_bodies;
+  std::vector<core::Pose> loose_X_BodyP;  // piece frame P in its Bullet body frame
+
+  std::array<double, 2> belt_speed = {0, 0};
+  double time = 0;
+  int64_t steps = 0;
+  int pd_period_steps = 1;
+  double mass = 0;
+  std::vector<Contact> contacts;
+  bool diverged = false;
+  std::string divergence_reason;
+
+  ~Impl() {
+    if (world) {
+      for (auto& h : hinges) world->removeConstraint(h.hinge.get());
+      for (auto& b : bodies) world->removeRigidBody(b.body.get());
+      for (auto& b : loose_bodies) world->removeRigidBody(b.get());
+      if (terrain_body) world->removeRigidBody(terrain_body.get());
+    }
+  }
+
+  void build(const terrain::TerrainMesh& terrain, const core::Pose& X_WR,
+             const std::array<double, 4>& q0);
+  void build_robot(const core::Pose& X_WR, const std::array<double, 4>& q0);
+  void build_terrain(const terrain::TerrainMesh& terrain);
+  void prepare_contacts();
+  void collect_contacts();
+  void check_divergence();
+  void apply_joint_control();
+  JointState joint_state(const HingeInfo& h) const;
+  double hinge_angle(const HingeInfo& h) const { return kHingeSign * h.hinge->getHingeAngle(); }
+};
+
+void World::Impl::build(const terrain::TerrainMesh& terrain, const core::Pose& X_WR,
+                        const std::array<double, 4>& q0) {
+  collision_config = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
+  broadphase = std::make_unique<btDbvtBroadphase>();
+  solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+  world = std::make_unique<DynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
+                                          collision_config.get(), this);
+  world->setGravity(btVector3(0, 0, -config.gravity_mps2));
+  btContactSolverInfo& info = world->getSolverInfo();
+  info.m_numIterations = config.solver_iterations;
+  info.m_erp = config.erp;
+  info.m_splitImpulse = config.split_impulse ? 1 : 0;
+  info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_USE_2_FRICTION_DIRECTIONS |
+                      SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
+  build_terrain(terrain);
+  build_robot(X_WR, q0);
+  pd_period_steps = std::max(
+      1, static_cast<int>(std::lround(1.0 / (model.config.joint_pd.rate_hz * config.dt_s))));
+}
+
+void World::Impl::build_terrain(const terrain::TerrainMesh& terrain) {
+  if (terrain.triangles.empty() || terrain.vertices_W.size() < 3) {
+    throw core::InputError("sim::World: the terrain mesh has no triangles");
+  }
+  terrain_vertices.reserve(terrain.vertices_W.size() * 3);
+  terrain_min_z = std::numeric_limits<double>::infinity();
+  for (const auto& v : terrain.vertices_W) {
+    terrain_vertices.push_back(v.x());
+    terrain_vertices.push_back(v.y());
+    terrain_vertices.push_back(v.z());
+    terrain_min_z = std::min(terrain_min_z, v.z());
+  }
+  const auto n_vertices = terrain.vertices_W.size();
+  for (const auto& t : terrain.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      if (t[k] >= n_vertices) {
+        throw core::InputError("sim::World: terrain triangle index out of range");
+      }
+      terrain_indices.push_back(static_cast<int>(t[k]));
+    }
+  }
+  terrain_array = std::make_unique<btTriangleIndexVertexArray>(
+      static_cast<int>(terrain.triangles.size()), terrain_indices.data(), 3 * sizeof(int),
+      static_cast<int>(n_vertices), terrain_vertices.data(), 3 * sizeof(btScalar));
+  terrain_shape = std::make_unique<btBvhTriangleMeshShape>(terrain_array.get(), true);
+  terrain_shape->setMargin(0.0);
+  btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, terrain_shape.get());
+  terrain_body = std::make_unique<btRigidBody>(ci);
+  terrain_body->setUserIndex2(kTagTerrain);
+  terrain_body->setFriction(1.0);
+  world->addRigidBody(terrain_body.get());
+
+  for (size_t k = 0; k < terrain.loose_pieces.size(); ++k) {
+    const auto& piece = terrain.loose_pieces[k];
+    if (piece.vertices_P.size() < 4 || !(piece.mass_kg > 0)) {
+      throw core::InputError("sim::World: loose piece " + std::to_string(k) +
+                             " needs >= 4 vertices and a mass > 0");
+    }
+    core::Vec3 centroid = core::Vec3::Zero();
+    for (const auto& v : piece.vertices_P) centroid += v;
+    centroid /= static_cast<double>(piece.vertices_P.size());
+    auto hull = std::make_unique<btConvexHullShape>();
+    for (const auto& v : piece.vertices_P) hull->addPoint(to_bt(v - centroid), false);
+    hull->recalcLocalAabb();
+    hull->optimizeConvexHull();
+    hull->initializePolyhedralFeatures();
+    hull->setMargin(config.collision_margin_m);
+    btVector3 inertia;
+    hull->calculateLocalInertia(piece.mass_kg, inertia);
+    btRigidBody::btRigidBodyConstructionInfo pci(piece.mass_kg, nullptr, hull.get(), inertia);
+    auto body = std::make_unique<btRigidBody>(pci);
+    core::Pose X_PBody = core::Pose::Identity();
+    X_PBody.translation() = centroid;
+    body->setWorldTransform(to_bt(piece.X_WP * X_PBody));
+    body->setUserIndex(static_cast<int>(k));
+    body->setUserIndex2(kTagLoose);
+    body->setFriction(1.0);
+    world->addRigidBody(body.get());
+    loose_X_BodyP.push_back(X_PBody.inverse());
+    loose_bodies.push_back(std::move(body));
+    shapes.push_back(std::move(hull));
+  }
+}
+
+void World::Impl::build_robot(const core::Pose& X_WR, const std::array<double, 4>& q0) {
+  const size_t n_links = model.links.size();
+  // Group links joined by fixed joints into bodies; parents precede children in `links`.
+  std::vector<int> group(n_links, -1);
+  std::vector<core::Pose> X_GL(n_links, core::Pose::Identity());
+  std::vector<int> group_root;
+  for (size_t i = 0; i < n_links; ++i) {
+    int j = model.links[i].parent_joint;
+    if (j >= 0 && model.joints[j].type == robot::JointType::kFixed) {
+      int parent = model.joints[j].parent_link;
+      group[i] = group[parent];
+      X_GL[i] = X_GL[parent] * model.joints[j].X_PJ;
+    } else {
+      if (j >= 0 && model.joints[j].type == robot::JointType::kPrismatic) {
+        throw core::InputError("sim::World: joint '" + model.joints[j].name +
+                               "': prismatic joints are not simulated");
+      }
+      group[i] = static_cast<int>(group_root.size());
+      group_root.push_back(static_cast<int>(i));
+    }
+  }
+  // Which flipper (if any) owns each group.
+  std::vector<int> flipper_of_group(group_root.size(), -1);
+  for (int f = 0; f < 4; ++f) {
+    int j = model.flipper_joints[f];
+    if (j >= 0) flipper_of_group[group[model.joints[j].child_link]] = f;
+  }
+  std::vector<double> q(model.joints.size(), 0.0);
+  for (int f = 0; f < 4; ++f) {
+    if (model.flipper_joints[f] >= 0) q[model.flipper_joints[f]] = q0[f];
+  }
+  const std::vector<core::Pose> X_RL = model.link_poses_root(q);
+
+  body_of_link = group;
+  X_PL.assign(n_links, core::Pose::Identity());
+  bodies.resize(group_root.size());
+  for (size_t g = 0; g < group_root.size(); ++g) {
+    BodyInfo& b = bodies[g];
+    b.root_link = group_root[g];
+    double m = 0;
+    core::Vec3 com = core::Vec3::Zero();
+    for (size_t i = 0; i < n_links; ++i) {
+      if (group[i] != static_cast<int>(g)) continue;
+      m += model.links[i].mass_kg;
+      com += model.links[i].mass_kg * (X_GL[i] * model.links[i].com_L);
+    }
+    core::Mat3 I = core::Mat3::Zero();
+    if (m > 0) {
+      com /= m;
+      for (size_t i = 0; i < n_links; ++i) {
+        if (group[i] != static_cast<int>(g)) continue;
+        const auto& link = model.links[i];
+        const core::Mat3 R = X_GL[i].linear();
+        const core::Vec3 d = X_GL[i] * link.com_L - com;
+        I += R * link.inertia_L * R.transpose() +
+             link.mass_kg * (d.squaredNorm() * core::Mat3::Identity() - d * d.transpose());
+      }
+    } else if (g == 0) {
+      throw core::InputError("sim::World: the robot's root body has no mass");
+    } else {
+      m = 1e-3;  // a massless moving link would make the solver singular
+      I = 1e-7 * core::Mat3::Identity();
+    }
+    Eigen::SelfAdjointEigenSolver<core::Mat3> eig(I);
+    core::Mat3 V = eig.eigenvectors();
+    if (V.determinant() < 0) V.col(2) = -V.col(2);
+    core::Vec3 principal = eig.eigenvalues().cwiseMax(1e-9);
+    b.X_GP.linear() = V;
+    b.X_GP.translation() = com;
+    const core::Pose X_PG = b.X_GP.inverse();
+
+    b.compound = std::make_unique<btCompoundShape>(false);
+    for (size_t i = 0; i < n_links; ++i) {
+      if (group[i] != static_cast<int>(g)) continue;
+      X_PL[i] = X_PG * X_GL[i];
+      bool is_sensor = std::find(model.sensor_links.begin(), model.sensor_links.end(),
+                                 static_cast<int>(i)) != model.sensor_links.end();
+      const auto& link = model.links[i];
+      for (size_t c = 0; c < link.collisions.size(); ++c) {
+        const auto& s = link.collisions[c];
+        std::unique_ptr<btCollisionShape> shape;
+        switch (s.kind) {
+          case robot::ShapeKind::kBox: {
+            auto box = std::make_unique<btBoxShape>(to_bt(s.box_size_m / 2));
+            box->initializePolyhedralFeatures();
+            box->setMargin(config.collision_margin_m);
+            shape = std::move(box);
+            break;
+          }
+          case robot::ShapeKind::kCylinder: {
+            auto cyl = std::make_unique<btCylinderShapeZ>(
+                btVector3(s.radius_m, s.radius_m, s.length_m / 2));
+            cyl->setMargin(config.collision_margin_m);
+            shape = std::move(cyl);
+            break;
+          }
+          case robot::ShapeKind::kSphere:
+            shape = std::make_unique<btSphereShape>(s.radius_m);
+            break;
+          case robot::ShapeKind::kConvexMesh: {
+            auto hull = std::make_unique<btConvexHullShape>();
+            for (const auto& p : s.hull_points_S) hull->addPoint(to_bt(p), false);
+            hull->recalcLocalAabb();
+            hull->optimizeConvexHull();
+            hull->initializePolyhedralFeatures();
+            hull->setMargin(config.collision_margin_m);
+            shape = std::move(hull);
+            break;
+          }
+        }
+        b.compound->addChildShape(to_bt(X_PL[i] * s.X_LS), shape.get());
+        ChildInfo info;
+        info.link = static_cast<int>(i);
+        info.flipper = flipper_of_group[g];
+        info.sensor = is_sensor;
+        for (size_t k = 0; k < model.belts.size(); ++k) {
+          const auto& belt = model.belts[k];
+          if (belt.link != static_cast<int>(i)) continue;
+          if (std::find(belt.collisions.begin(), belt.collisions.end(), static_cast<int>(c)) ==
+              belt.collisions.end()) {
+            continue;
+          }
+          info.belt = static_cast<int>(k);
+          info.main_belt = belt.config.kind == robot::BeltKind::kMain;
+          info.side = belt.config.side == robot::Side::kLeft ? 0 : 1;
+          info.axis_P = to_bt(X_PL[i].linear() * belt.config.axis_L);
+        }
+        b.children.push_back(info);
+        shapes.push_back(std::move(shape));
+      }
+    }
+    if (b.compound->getNumChildShapes() == 0) {
+      // A body without collision geometry still needs a shape for Bullet; it never touches.
+      auto empty = std::make_unique<btEmptyShape>();
+      b.compound->addChildShape(btTransform::getIdentity(), empty.get());
+      b.children.push_back(ChildInfo{});
+      shapes.push_back(std::move(empty));
+    }
+    btRigidBody::btRigidBodyConstructionInfo ci(m, nullptr, b.compound.get(), to_bt(principal));
+    b.body = std::make_unique<btRigidBody>(ci);
+    b.body->setWorldTransform(to_bt(X_WR * X_RL[b.root_link] * b.X_GP));
+    b.body->setUserIndex(static_cast<int>(g));
+    b.body->setUserIndex2(kTagRobot);
+    b.body->setFriction(1.0);
+    b.body->setActivationState(DISABLE_DEACTIVATION);
+    world->addRigidBody(b.body.get());
+    mass += m;
+  }
+
+  hinge_of_joint.assign(model.joints.size(), -1);
+  for (size_t j = 0; j < model.joints.size(); ++j) {
+    const auto& joint = model.joints[j];
+    if (joint.type == robot::JointType::kFixed) continue;
+    HingeInfo h;
+    h.joint = static_cast<int>(j);
+    h.body_a = group[joint.parent_link];
+    h.body_b = group[joint.child_link];
+    core::Pose R_align = core::Pose::Identity();
+    R_align.linear() =
+        Eigen::Quaterniond::FromTwoVectors(core::Vec3::UnitZ(), joint.axis_J).toRotationMatrix();
+    const core::Pose frame_a =
+        bodies[h.body_a].X_GP.inverse() * X_GL[joint.parent_link] * joint.X_PJ * R_align;
+    const core::Pose frame_b = X_PL[joint.child_link] * R_align;
+    h.hinge = std::make_unique<btHingeConstraint>(*bodies[h.body_a].body, *bodies[h.body_b].body,
+                                                  to_bt(frame_a), to_bt(frame_b), false);
+    h.limited = joint.type == robot::JointType::kRevolute;
+    h.lower = joint.lower;
+    h.upper = joint.upper;
+    h.effort = joint.effort > 0 ? joint.effort : 1e6;
+    h.velocity = joint.velocity > 0 ? joint.velocity : 100.0;
+    if (h.limited) h.hinge->setLimit(kHingeSign * h.upper, kHingeSign * h.lower, 0.9, 0.3, 1.0);
+    h.hinge->setJointFeedback(&h.feedback);
+    hinges.push_back(std::move(h));
+    hinge_of_joint[j] = static_cast<int>(hinges.size() - 1);
+  }
+  for (auto& h : hinges) {
+    h.hinge->setJointFeedback(&h.feedback);  // addresses are stable now
+    world->addConstraint(h.hinge.get(), true);
+  }
+  for (int f = 0; f < 4; ++f) {
+    if (model.flipper_joints[f] >= 0) {
+      flipper_hinge[f] = hinge_of_joint[model.flipper_joints[f]];
+      const auto& h = hinges[flipper_hinge[f]];
+      flipper_targets[f] = h.limited ? std::clamp(q0[f], h.lower, h.upper) : q0[f];
+    }
+  }
+}
+
+void World::Impl::prepare_contacts() {
+  const int n = dispatcher->getNumManifolds();
+  for (int m = 0; m < n; ++m) {
+    btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+    const btCollisionObject* o0 = manifold->getBody0();
+    const btCollisionObject* o1 = manifold->getBody1();
+    const bool robot0 = o0->getUserIndex2() == kTagRobot;
+    const bool robot1 = o1->getUserIndex2() == kTagRobot;
+    if (robot0 == robot1) {
+      // Terrain-debris (or robot-robot) contacts: ordinary friction.
+      for (int p = 0; p < manifold->getNumContacts(); ++p) {
+        btManifoldPoint& cp = manifold->getContactPoint(p);
+        cp.m_contactPointFlags &= ~BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+        cp.m_combinedFriction = config.loose_piece_friction;
+        cp.m_combinedRestitution = 0.0;
+      }
+      continue;
+    }
+    const btCollisionObject* robot_object = robot0 ? o0 : o1;
+    const btCollisionObject* other_object = robot0 ? o1 : o0;
+    const BodyInfo& body = bodies[robot_object->getUserIndex()];
+    const btRigidBody* rb = body.body.get();
+    const btRigidBody* other = btRigidBody::upcast(other_object);
+    const double sign = robot0 ? 1.0 : -1.0;  // Bullet's motion is (v_A - v_B) along a row
+    for (int p = 0; p < manifold->getNumContacts(); ++p) {
+      btManifoldPoint& cp = manifold->getContactPoint(p);
+      cp.m_combinedRestitution = config.restitution;
+      const int child = robot0 ? cp.m_index0 : cp.m_index1;
+      const ChildInfo* info = child >= 0 && child < static_cast<int>(body.children.size())
+                                  ? &body.children[child]
+                                  : nullptr;
+      // Outward normal of the robot at the contact (pointing into the terrain).
+      const btVector3 n_out = robot0 ? -cp.m_normalWorldOnB : cp.m_normalWorldOnB;
+      bool belt = false;
+      btVector3 axis_W(0, 0, 0);
+      if (info != nullptr && info->belt >= 0) {
+        axis_W = rb->getWorldTransform().getBasis() * info->axis_P;
+        belt = std::abs(axis_W.dot(n_out)) < kSideFaceCos;
+      }
+      if (!belt) {
+        cp.m_contactPointFlags &= ~BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+        cp.m_contactMotion1 = 0;
+        cp.m_contactMotion2 = 0;
+        cp.m_combinedFriction = config.hull_friction;
+        continue;
+      }
+      // Belt direction t = axis x n_out: the belt surface at this point moves along t at the
+      // belt speed relative to the robot (DESIGN.md: a prototype measured this to work).
+      const btVector3 t = axis_W.cross(n_out).normalized();
+      // Without slip the belt surface rests on the ground, so the robot's rigid-body point
+      // there moves at -speed * t relative to the other body: that is the target velocity u.
+      const btVector3 u = -belt_speed[info->side] * t;
+      const btVector3 p_robot = robot0 ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB();
+      btVector3 v_rel = rb->getVelocityInLocalPoint(p_robot - rb->getCenterOfMassPosition());
+      if (other != nullptr && !other->isStaticObject()) {
+        v_rel -= other->getVelocityInLocalPoint(p_robot - other->getCenterOfMassPosition());
+      }
+      const btVector3 v_t = v_rel - n_out * n_out.dot(v_rel);
+      const btVector3 slip = v_t - u;
+      btVector3 d1;
+      btVector3 d2;
+      const double slip_speed = slip.length();
+      if (slip_speed > config.slip_threshold_mps) {
+        // Sliding: resist along the slip with the full cone, and only a little across it, so
+        // the box cone of two independent rows approximates Coulomb's round one (skid steer).
+        d1 = slip / slip_speed;
+        d2 = n_out.cross(d1) * config.cross_slip_friction_scale;
+      } else {
+        d1 = t;
+        d2 = n_out.cross(t);
+      }
+      const bool had = (cp.m_contactPointFlags & BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED) != 0;
+      if (!had || cp.m_lateralFrictionDir1.dot(d1) < 0.95 ||
+          std::abs(cp.m_lateralFrictionDir2.length2() - d2.length2()) > 1e-9) {
+        // Warm-starting with impulses meant for other directions would kick the robot.
+        cp.m_appliedImpulseLateral1 = 0;
+        cp.m_appliedImpulseLateral2 = 0;
+      }
+      cp.m_lateralFrictionDir1 = d1;
+      cp.m_lateralFrictionDir2 = d2;
+      cp.m_contactMotion1 = sign * u.dot(d1);
+      cp.m_contactMotion2 = sign * u.dot(d2);
+      cp.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+      cp.m_combinedFriction = config.belt_friction;
+    }
+  }
+}
+
+void World::Impl::collect_contacts() {
+  contacts.clear();
+  const int n = dispatcher->getNumManifolds();
+  for (int m = 0; m < n; ++m) {
+    const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+    const btCollisionObject* o0 = manifold->getBody0();
+    const btCollisionObject* o1 = manifold->getBody1();
+    const bool robot0 = o0->getUserIndex2() == kTagRobot;
+    const bool robot1 = o1->getUserIndex2() == kTagRobot;
+    if (robot0 == robot1) continue;
+    const btCollisionObject* robot_object = robot0 ? o0 : o1;
+    const btCollisionObject* other_object = robot0 ? o1 : o0;
+    const BodyInfo& body = bodies[robot_object->getUserIndex()];
+    for (int p = 0; p < manifold->getNumContacts(); ++p) {
+      const btManifoldPoint& cp = manifold->getContactPoint(p);
+      if (cp.getDistance() > 1e-3 && cp.getAppliedImpulse() <= 0) continue;
+      const int child = robot0 ? cp.m_index0 : cp.m_index1;
+      Contact c;
+      const btVector3 n_out = robot0 ? -cp.m_normalWorldOnB : cp.m_normalWorldOnB;
+      if (child >= 0 && child < static_cast<int>(body.children.size())) {
+        const ChildInfo& info = body.children[child];
+        c.link = info.link;
+        c.flipper = info.flipper;
+        if (info.belt >= 0) {
+          btVector3 axis_W = body.body->getWorldTransform().getBasis() * info.axis_P;
+          bool side = std::abs(axis_W.dot(n_out)) >= kSideFaceCos;
+          if (info.main_belt) {
+            c.part = side ? RobotPart::kChassis : RobotPart::kMainBelt;
+          } else {
+            c.part = side ? RobotPart::kFlipperSide : RobotPart::kFlipperBelt;
+          }
+        } else if (info.sensor) {
+          c.part = RobotPart::kSensor;
+        } else if (info.flipper >= 0) {
+          c.part = RobotPart::kFlipperSide;
+        } else {
+          c.part = RobotPart::kChassis;
+        }
+      }
+      c.p_W = to_eigen(robot0 ? cp.getPositionWorldOnB() : cp.getPositionWorldOnA());
+      c.n_W = to_eigen(-n_out);
+      c.normal_impulse_Ns = cp.getAppliedImpulse();
+      c.depth_m = -cp.getDistance();
+      c.with_loose_piece = other_object->getUserIndex2() == kTagLoose;
+      contacts.push_back(c);
+    }
+  }
+}
+
+void World::Impl::check_divergence() {
+  std::string reason;
+  for (size_t g = 0; g < bodies.size() && reason.empty(); ++g) {
+    const btRigidBody* rb = bodies[g].body.get();
+    const btTransform& T = rb->getWorldTransform();
+    const std::string name = model.links[bodies[g].root_link].name;
+    if (!finite(T.getOrigin()) || !finite(rb->getLinearVelocity()) ||
+        !finite(rb->getAngularVelocity()) || !finite(T.getBasis()[0]) || !finite(T.getBasis()[1]) ||
+        !finite(T.getBasis()[2])) {
+      reason = "non-finite state of body '" + name + "'";
+    } else if (rb->getLinearVelocity().length() > config.max_linear_speed_mps) {
+      reason = "runaway linear velocity of body '" + name + "' (" +
+               std::to_string(rb->getLinearVelocity().length()) + " m/s)";
+    } else if (rb->getAngularVelocity().length() > config.max_angular_speed_radps) {
+      reason = "runaway angular velocity of body '" + name + "' (" +
+               std::to_string(rb->getAngularVelocity().length()) + " rad/s)";
+    } else if (T.getOrigin().z() < terrain_min_z - config.below_terrain_m) {
+      reason = "body '" + name + "' fell below the terrain";
+    }
+  }
+  for (size_t k = 0; k < loose_bodies.size() && reason.empty(); ++k) {
+    if (!finite(loose_bodies[k]->getWorldTransform().getOrigin()) ||
+        !finite(loose_bodies[k]->getLinearVelocity())) {
+      reason = "non-finite state of loose piece " + std::to_string(k);
+    }
+  }
+  if (!reason.empty()) {
+    diverged = true;
+    divergence_reason = "physics diverged at t = " + std::to_string(time) + " s: " + reason;
+    throw DivergenceError(divergence_reason);
+  }
+}
+
+JointState World::Impl::joint_state(const HingeInfo& h) const {
+  JointState s;
+  s.angle_rad = hinge_angle(h);
+  const btRigidBody& a = *bodies[h.body_a].body;
+  const btRigidBody& b = *bodies[h.body_b].body;
+  const btVector3 axis_W =
+      a.getWorldTransform().getBasis() * h.hinge->getAFrame().getBasis().getColumn(2);
+  s.velocity_radps = axis_W.dot(b.getAngularVelocity() - a.getAngularVelocity());
+  // Joint feedback is the torque about B's centre of mass; remove the moment of the pivot force
+  // to get the torque transmitted about the joint axis.
+  const btVector3 pivot = b.getWorldTransform() * h.hinge->getBFrame().getOrigin();
+  const btVector3 r = pivot - b.getCenterOfMassPosition();
+  s.torque_Nm =
+      axis_W.dot(h.feedback.m_appliedTorqueBodyB - r.cross(h.feedback.m_appliedForceBodyB));
+  return s;
+}
+
+void World::Impl::apply_joint_control() {
+  const auto& pd = model.config.joint_pd;
+  const bool sample = steps % pd_period_steps == 0;
+  for (int f = 0; f < 4; ++f) {
+    if (flipper_hinge[f] < 0) continue;
+    HingeInfo& h = hinges[flipper_hinge[f]];
+    if (sample) {
+      const double q = hinge_angle(h);
+      const btRigidBody& a = *bodies[h.body_a].body;
+      const btRigidBody& b = *bodies[h.body_b].body;
+      const btVector3 axis_W =
+          a.getWorldTransform().getBasis() * h.hinge->getAFrame().getBasis().getColumn(2);
+      const double qd = axis_W.dot(b.getAngularVelocity() - a.getAngularVelocity());
+      const double tau = pd.kp_Nm_per_rad * (flipper_targets[f] - q) - pd.kd_Nms_per_rad * qd;
+      h.held_torque = std::clamp(tau, -h.effort, h.effort);
+    }
+    // The motor pushes toward the speed limit with at most the PD torque: below the limit it
+    // applies exactly the PD torque, at the limit only what holds the speed (a gear motor's
+    // no-load speed), solved implicitly so stiff gains stay stable.
+    const double tau = h.held_torque;
+    if (std::abs(tau) < 1e-9) {
+      h.hinge->enableAngularMotor(false, 0.0, 0.0);
+    } else {
+      h.hinge->enableAngularMotor(true, kHingeSign * (tau > 0 ? h.velocity : -h.velocity),
+                                  std::abs(tau) * config.dt_s);
+    }
+  }
+}
+
+World::World(const robot::RobotModel& model, const terrain::TerrainMesh& terrain,
+             const PhysicsConfig& config, const core::Pose& X_WR_start,
+             const std::array<double, 4>& flipper_angles_rad)
+    : impl_(std::make_unique<Impl>()) {
+  if (!model.has_robot_config) {
+    throw core::InputError("sim::World: the robot model has no robot.yaml (belts, flippers)");
+  }
+  if (model.links.empty()) throw core::InputError("sim::World: the robot has no links");
+  impl_->model = model;
+  impl_->config = config;
+  impl_->build(terrain, X_WR_start, flipper_angles_rad);
+}
+
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+void World::set_velocity_command(double v_mps, double omega_radps) {
+  const double half = impl_->model.config.tread_m / 2;
+  set_belt_speeds(v_mps - omega_radps * half, v_mps + omega_radps * half);
+}
+
+void World::set_belt_speeds(double left_mps, double right_mps) {
+  const double limit = impl_->model.config.belt_speed_limit_mps;
+  impl_->belt_speed = {std::clamp(left_mps, -limit, limit), std::clamp(right_mps, -limit, limit)};
+}
+
+void World::set_flipper_targets(const std::array<double, 4>& angles_rad) {
+  for (int f = 0; f < 4; ++f) {
+    int h = impl_->flipper_hinge[f];
+    if (h < 0) continue;
+    const auto& hinge = impl_->hinges[h];
+    impl_->flipper_targets[f] =
+        hinge.limited ? std::clamp(angles_rad[f], hinge.lower, hinge.upper) : angles_rad[f];
+  }
+}
+
+void World::step() {
+  Impl& w = *impl_;
+  if (w.diverged) throw DivergenceError(w.divergence_reason);
+  w.apply_joint_control();
+  w.world->stepSimulation(w.config.dt_s, 0, w.config.dt_s);
+  ++w.steps;
+  w.time = static_cast<double>(w.steps) * w.config.dt_s;
+  w.check_divergence();
+  w.collect_contacts();
+}
+
+void World::advance(double duration_s) {
+  const auto n = static_cast<int64_t>(std::llround(duration_s / impl_->config.dt_s));
+  for (int64_t i = 0; i < n; ++i) step();
+}
+
+double World::time_s() const { return impl_->time; }
+int64_t World::step_count() const { return impl_->steps; }
+double World::dt_s() const { return impl_->config.dt_s; }
+
+core::Pose World::X_WR() const {
+  const auto& b = impl_->bodies[0];
+  return to_pose(b.body->getWorldTransform()) * impl_->X_PL[b.root_link];
+}
+
+Twist World::twist() const {
+  const btRigidBody& rb = *impl_->bodies[0].body;
+  Twist t;
+  t.w_W = to_eigen(rb.getAngularVelocity());
+  const core::Vec3 p_R = X_WR().translation();
+  t.v_W = to_eigen(rb.getVelocityInLocalPoint(to_bt(p_R) - rb.getCenterOfMassPosition()));
+  return t;
+}
+
+std::array<JointState, 4> World::flipper_states() const {
+  std::array<JointState, 4> s{};
+  for (int f = 0; f < 4; ++f) {
+    if (impl_->flipper_hinge[f] >= 0)
+      s[f] = impl_->joint_state(impl_->hinges[impl_->flipper_hinge[f]]);
+  }
+  return s;
+}
+
+std::vector<JointState> World::joint_states() const {
+  std::vector<JointState> s(impl_->model.joints.size());
+  for (size_t j = 0; j < s.size(); ++j) {
+    if (impl_->hinge_of_joint[j] >= 0)
+      s[j] = impl_->joint_state(impl_->hinges[impl_->hinge_of_joint[j]]);
+  }
+  return s;
+}
+
+std::vector<core::Pose> World::link_poses_W() const {
+  std::vector<core::Pose> X(impl_->model.links.size());
+  for (size_t i = 0; i < X.size(); ++i) {
+    X[i] =
+        to_pose(impl_->bodies[impl_->body_of_link[i]].body->getWorldTransform()) * impl_->X_PL[i];
+  }
+  return X;
+}
+
+std::vector<core::Pose> World::loose_piece_poses_W() const {
+  std::vector<core::Pose> X;
+  for (size_t k = 0; k < impl_->loose_bodies.size(); ++k) {
+    X.push_back(to_pose(impl_->loose_bodies[k]->getWorldTransform()) * impl_->loose_X_BodyP[k]);
+  }
+  return X;
+}
+
+const std::vector<Contact>& World::contacts() const { return impl_->contacts; }
+std::array<double, 2> World::belt_speeds() const { return impl_->belt_speed; }
+double World::robot_mass_kg() const { return impl_->mass; }
+bool World::diverged() const { return impl_->diverged; }
+const std::string& World::divergence_reason() const { return impl_->divergence_reason; }
+
+}  // namespace crawlbench::sim

@@ -1,0 +1,1 @@
+crawlbench_test(world_test SOURCES world_test.cpp DEPS crawlbench::sim LABEL integration)
