@@ -36,12 +36,15 @@ kinematics:
   w_f_m: 0.091              # flipper width used for map dilation, > 0
   r_p_m: 0.082              # pulley radius, > 0
 
-# Flipper position control: tau = kp (theta* - theta) - kd theta_dot, sampled at rate_hz and held,
-# clamped to the URDF effort limit; the URDF velocity limit is enforced by the motor (an
+# Flipper position control: tau = kp e + ki sum(e dt) - kd theta_dot (e = theta* - theta),
+# sampled at rate_hz and held, clamped to the URDF effort limit; the integral only runs while
+# |e| < integral_band_rad and the output is not saturated; the URDF velocity limit is enforced by the motor (an
 # implicit velocity constraint, like a gear motor's no-load speed). The URDF limits (100 N m,
 # 1.5 rad/s) stand for a 200 W brushless motor (~0.5 N m, 3000 rpm) behind a 1:200 harmonic
 # drive: 100 N m peak, 1.5 rad/s (86 deg/s) at the output.
 joint_pd:
   rate_hz: 100              # PD sample rate, in (0, 2000]
-  kp_Nm_per_rad: 400        # >= 0
-  kd_Nms_per_rad: 12        # >= 0
+  kp_Nm_per_rad: 600        # >= 0; ZOH-stable with kd for a free flipper (0.09 kg m^2)
+  ki_Nm_per_rad_s: 3000     # >= 0
+  kd_Nms_per_rad: 10        # >= 0
+  integral_band_rad: 0.05   # > 0

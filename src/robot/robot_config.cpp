@@ -75,7 +75,9 @@ RobotConfig read_robot_config(const core::ConfigNode& node) {
     auto pd = node.child("joint_pd");
     pd.read("rate_hz", config.joint_pd.rate_hz, core::Range::left_open(0.0, 2000.0));
     pd.read("kp_Nm_per_rad", config.joint_pd.kp_Nm_per_rad, core::Range::non_negative());
+    pd.read("ki_Nm_per_rad_s", config.joint_pd.ki_Nm_per_rad_s, core::Range::non_negative());
     pd.read("kd_Nms_per_rad", config.joint_pd.kd_Nms_per_rad, core::Range::non_negative());
+    pd.read("integral_band_rad", config.joint_pd.integral_band_rad, core::Range::positive());
   }
   return config;
 }

@@ -35,11 +35,16 @@ struct KinematicsConfig {
   double r_p_m = 0.082;  ///< pulley radius, > 0
 };
 
-/// Flipper joint position control: tau = kp (target - angle) - kd rate, sampled at rate_hz.
+/// Flipper joint position control, sampled at rate_hz and held between samples:
+/// tau = kp e + ki sum(e dt) - kd rate, e = target - angle, clamped to the joint effort. The
+/// integral (a real servo's) removes the droop under the robot's weight; it only integrates
+/// while |e| < integral_band_rad and the output is not saturated (anti-windup).
 struct JointPdConfig {
-  double rate_hz = 100.0;        ///< PD sample rate, Hz, in (0, 2000]
-  double kp_Nm_per_rad = 400.0;  ///< N m / rad, >= 0
-  double kd_Nms_per_rad = 12.0;  ///< N m s / rad, >= 0
+  double rate_hz = 100.0;           ///< sample rate, Hz, in (0, 2000]
+  double kp_Nm_per_rad = 600.0;     ///< N m / rad, >= 0
+  double ki_Nm_per_rad_s = 3000.0;  ///< N m / (rad s), >= 0
+  double kd_Nms_per_rad = 10.0;     ///< N m s / rad, >= 0
+  double integral_band_rad = 0.05;  ///< rad, > 0
 };
 
 struct RobotConfig {

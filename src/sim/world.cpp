@@ -101,7 +101,8 @@ struct HingeInfo {
   btJointFeedback feedback;
   double lower = 0, upper = 0, effort = 0, velocity = 0;
   bool limited = false;
-  double held_torque = 0.0;  // PD output held between PD samples
+  double held_torque = 0.0;      // PD output held between PD samples
+  double integral_torque = 0.0;  // ki * sum(e dt)
 };
 
 struct World::Impl {
@@ -648,8 +649,14 @@ void World::Impl::apply_joint_control() {
       const btVector3 axis_W =
           a.getWorldTransform().getBasis() * h.hinge->getAFrame().getBasis().getColumn(2);
       const double qd = axis_W.dot(b.getAngularVelocity() - a.getAngularVelocity());
-      const double tau = pd.kp_Nm_per_rad * (flipper_targets[f] - q) - pd.kd_Nms_per_rad * qd;
-      h.held_torque = std::clamp(tau, -h.effort, h.effort);
+      const double e = flipper_targets[f] - q;
+      const double period = pd_period_steps * config.dt_s;
+      const double pd_tau = pd.kp_Nm_per_rad * e - pd.kd_Nms_per_rad * qd;
+      if (std::abs(e) < pd.integral_band_rad && std::abs(pd_tau + h.integral_torque) < h.effort) {
+        h.integral_torque += pd.ki_Nm_per_rad_s * e * period;
+        h.integral_torque = std::clamp(h.integral_torque, -h.effort, h.effort);
+      }
+      h.held_torque = std::clamp(pd_tau + h.integral_torque, -h.effort, h.effort);
     }
     // The motor pushes toward the speed limit with at most the PD torque: below the limit it
     // applies exactly the PD torque, at the limit only what holds the speed (a gear motor's

@@ -50,3 +50,228 @@ TEST(World, ZeroCommandDoesNotCreep) {
 
 }  // namespace
 }  // namespace crawlbench::sim
+
+namespace crawlbench::sim {
+namespace {
+
+using testing::crawler;
+using testing::start_pose;
+
+TEST(World, SpinInPlace) {
+  PhysicsConfig config;
+  World world(crawler(), testing::flat(), config, start_pose());
+  world.advance(0.5);
+  world.set_velocity_command(0.0, 0.5);
+  world.advance(2.0);
+  const double yaw0 = testing::yaw_of(world.X_WR());
+  const core::Vec3 p0 = world.X_WR().translation();
+  world.advance(2.0);
+  double dyaw = core::wrap_angle(testing::yaw_of(world.X_WR()) - yaw0);
+  const double rate = dyaw / 2.0;
+  const double drift = (world.X_WR().translation() - p0).head<2>().norm();
+  std::printf("spin: yaw rate %.4f rad/s for 0.5 commanded (slip ratio %.3f), drift %.4f m/2s\n",
+              rate, 1.0 - rate / 0.5, drift);
+  EXPECT_GT(rate, 0.0);   // counter-clockwise, as commanded
+  EXPECT_LT(rate, 0.5);   // skid steering slips
+  EXPECT_GT(rate, 0.05);  // but it does turn with flippers on the ground
+  EXPECT_LT(drift, 0.05);
+  // Negative command turns the other way.
+  world.set_velocity_command(0.0, -0.5);
+  world.advance(1.0);
+  EXPECT_LT(world.twist().w_W.z(), 0.0);
+}
+
+TEST(World, ArcCurvatureSign) {
+  PhysicsConfig config;
+  for (double omega : {0.3, -0.3}) {
+    World world(crawler(), testing::flat(), config, start_pose(-1.0));
+    world.advance(0.3);
+    world.set_velocity_command(0.2, omega);
+    world.advance(4.0);
+    const core::Pose X = world.X_WR();
+    std::printf("arc omega %.2f: x %.3f y %.3f yaw %.3f rad\n", omega, X.translation().x(),
+                X.translation().y(), testing::yaw_of(X));
+    EXPECT_GT(testing::yaw_of(X) * omega, 0.0);
+    EXPECT_GT(X.translation().y() * omega, 0.0);  // left turn for omega > 0
+    EXPECT_GT(X.translation().x(), -1.0 + 0.3);
+  }
+}
+
+TEST(World, FlipperAnglesRaiseTipsAndReadBack) {
+  PhysicsConfig config;
+  const auto& model = crawler();
+  World world(model, testing::flat(), config, start_pose());
+  world.advance(0.3);
+  world.set_flipper_targets({0.4, 0.2, 0.3, 0.1});
+  world.advance(1.5);
+  const auto states = world.flipper_states();
+  const auto X = world.link_poses_W();
+  const double want[4] = {0.4, 0.2, 0.3, 0.1};
+  for (int f = 0; f < 4; ++f) {
+    EXPECT_NEAR(states[f].angle_rad, want[f], 0.01) << f;
+    const int link = model.joints[model.flipper_joints[f]].child_link;
+    const core::Vec3 tip = X[link] * core::Vec3(0.29, 0, 0);
+    const core::Vec3 joint = X[link].translation();
+    EXPECT_NEAR(std::asin((tip.z() - joint.z()) / 0.29), want[f], 0.02) << f;
+  }
+  // The LiDAR link sits on top of the body.
+  const core::Vec3 lidar = X[model.lidar_link].translation() - world.X_WR().translation();
+  EXPECT_NEAR(lidar.z(), 0.15, 1e-3);
+}
+
+TEST(World, FlipperStepResponse) {
+  PhysicsConfig config;
+  World world(crawler(), testing::flat(), config, start_pose());
+  world.set_flipper_targets({0.0, 0.0, 0.0, 0.0});
+  world.advance(0.5);
+  world.set_flipper_targets({0.5, 0.0, 0.0, 0.0});
+  double peak = 0;
+  double settle = -1;
+  const double t0 = world.time_s();
+  std::vector<std::pair<double, double>> trace;
+  while (world.time_s() - t0 < 2.0) {
+    world.step();
+    const double q = world.flipper_states()[0].angle_rad;
+    peak = std::max(peak, q);
+    if (std::abs(q - 0.5) > 0.02 * 0.5)
+      settle = -1;
+    else if (settle < 0)
+      settle = world.time_s() - t0;
+    trace.emplace_back(world.time_s() - t0, q);
+  }
+  const double overshoot = (peak - 0.5) / 0.5;
+  std::printf(
+      "flipper 0.5 rad step: overshoot %.2f %%, settles (2%%) in %.3f s, final %.4f, "
+      "torque %.2f N m\n",
+      100 * overshoot, settle, world.flipper_states()[0].angle_rad,
+      world.flipper_states()[0].torque_Nm);
+  EXPECT_LT(overshoot, 0.10);
+  EXPECT_GT(settle, 0.0);
+  EXPECT_LT(settle, 0.8);
+  // Holding against gravity: the flipper's weight at ~0.145 m cos(0.5) needs ~3.7 N m.
+  EXPECT_NEAR(world.flipper_states()[0].torque_Nm, 3.0 * 9.81 * 0.145 * std::cos(0.5), 0.8);
+}
+
+TEST(World, RearFlippersLiftTheBody) {
+  PhysicsConfig config;
+  const auto& model = crawler();
+  World world(model, testing::flat(), config, start_pose());
+  world.advance(0.3);
+  world.set_flipper_targets({0.0, -0.6, 0.0, -0.6});
+  world.advance(2.0);
+  const auto X = world.X_WR();
+  const auto s = world.flipper_states();
+  // The rear pulley axis rises by about l_f sin(0.6) while the front stays down: nose down.
+  const core::Vec3 rear_axis = X * core::Vec3(-0.225, 0, 0);
+  std::printf(
+      "rear lift: rear axis z %.4f (flat %.3f), pitch %.4f, LB torque %.2f N m, "
+      "LB angle %.4f\n",
+      rear_axis.z(), testing::kRestHeight, testing::pitch_of(X), s[1].torque_Nm, s[1].angle_rad);
+  // Geometry: the rear flipper tips on the ground, at -0.6 to the body pitched by p.
+  const double pitch = testing::pitch_of(X);
+  EXPECT_NEAR(rear_axis.z() - testing::kRestHeight, 0.29 * std::sin(0.6 - pitch), 0.01);
+  EXPECT_GT(testing::pitch_of(X), 0.1);
+  EXPECT_NEAR(s[1].angle_rad, -0.6, 0.03);
+  EXPECT_LT(s[1].torque_Nm, -5.0);  // pushing the tip down holds weight
+  // All four down: the body hangs on its flippers, main belts off the ground.
+  world.set_flipper_targets({-0.5, -0.5, -0.5, -0.5});
+  world.advance(2.0);
+  int main_belt = 0;
+  for (const auto& c : world.contacts()) main_belt += c.part == RobotPart::kMainBelt;
+  const double z = world.X_WR().translation().z();
+  std::printf("all four at -0.5: body z %.4f, main-belt contacts %d\n", z, main_belt);
+  EXPECT_EQ(main_belt, 0);
+  EXPECT_NEAR(z, testing::kRestHeight + 0.29 * std::sin(0.5), 0.01);
+}
+
+TEST(World, ContactsAreClassifiedByPart) {
+  PhysicsConfig config;
+  const auto& model = crawler();
+  {
+    World world(model, testing::flat(), config, start_pose());
+    world.advance(0.5);
+    int main = 0, flip = 0, other = 0;
+    double impulse = 0;
+    for (const auto& c : world.contacts()) {
+      const core::Vec3 p_R = world.X_WR().inverse() * c.p_W;
+      if (c.part == RobotPart::kMainBelt) {
+        ++main;
+        EXPECT_GE(std::abs(p_R.y()), 0.12 - 0.003);
+        EXPECT_LE(std::abs(p_R.y()), 0.22 + 0.003);
+        EXPECT_EQ(c.flipper, -1);
+      } else if (c.part == RobotPart::kFlipperBelt) {
+        ++flip;
+        EXPECT_GE(std::abs(p_R.y()), 0.23 - 0.003);
+        EXPECT_LE(std::abs(p_R.y()), 0.29 + 0.003);
+        EXPECT_GE(c.flipper, 0);
+      } else {
+        ++other;
+      }
+      EXPECT_GT(c.n_W.z(), 0.99);
+      impulse += c.normal_impulse_Ns;
+    }
+    EXPECT_GT(main, 0);
+    EXPECT_GT(flip, 0);
+    EXPECT_EQ(other, 0);
+    // The normal impulses carry the weight.
+    EXPECT_NEAR(impulse / world.dt_s(), world.robot_mass_kg() * 9.81, 0.05 * 47 * 9.81);
+  }
+  {
+    // Upside down: the LiDAR touches first.
+    World world(model, testing::flat(), config, core::make_pose(core::Vec3(0, 0, 0.3), M_PI, 0, 0),
+                {-0.5, -0.5, -0.5, -0.5});
+    bool sensor = false;
+    for (int i = 0; i < 300 && !sensor; ++i) {
+      world.step();
+      for (const auto& c : world.contacts()) sensor |= c.part == RobotPart::kSensor;
+    }
+    EXPECT_TRUE(sensor);
+  }
+  {
+    // On its left side: flipper side plates are outermost.
+    World world(model, testing::flat(), config,
+                core::make_pose(core::Vec3(0, 0, 0.32), -M_PI / 2, 0, 0));
+    world.advance(0.5);
+    int side = 0;
+    for (const auto& c : world.contacts()) side += c.part == RobotPart::kFlipperSide;
+    EXPECT_GT(side, 0);
+  }
+}
+
+TEST(World, DivergenceIsReportedNotCrashed) {
+  PhysicsConfig config;
+  {
+    World world(crawler(), testing::flat(), config, start_pose(0, 0, 0, -2.0));
+    EXPECT_THROW(world.step(), DivergenceError);
+    EXPECT_TRUE(world.diverged());
+    EXPECT_NE(world.divergence_reason().find("below the terrain"), std::string::npos);
+    EXPECT_THROW(world.step(), DivergenceError);
+  }
+  {
+    PhysicsConfig tight = config;
+    tight.max_linear_speed_mps = 0.5;
+    World world(crawler(), testing::flat(), tight, start_pose(0, 0, 0, 0.5));
+    EXPECT_THROW(world.advance(1.0), DivergenceError);
+    EXPECT_NE(world.divergence_reason().find("runaway"), std::string::npos);
+  }
+  {
+    core::Pose bad = start_pose();
+    bad.translation().x() = std::nan("");
+    World world(crawler(), testing::flat(), config, bad);
+    EXPECT_THROW(world.advance(0.1), DivergenceError);
+    EXPECT_NE(world.divergence_reason().find("non-finite"), std::string::npos);
+  }
+}
+
+TEST(World, IsMovable) {
+  PhysicsConfig config;
+  World a(crawler(), testing::flat(), config, start_pose());
+  a.set_velocity_command(0.2, 0.0);
+  a.advance(0.5);
+  World b = std::move(a);
+  b.advance(1.0);
+  EXPECT_GT(b.X_WR().translation().x(), 0.15);
+}
+
+}  // namespace
+}  // namespace crawlbench::sim
