@@ -1,0 +1,4 @@
+# Sensors: the Embree LiDAR, the IMU and the map sources perception consumes. No Bullet here.
+crawlbench_library(sensors
+  SOURCES embree_device.cpp ray_scene.cpp lidar_config.cpp lidar.cpp
+  DEPS crawlbench::core embree)
