@@ -1,3 +1,3 @@
 crawlbench_library(control
   SOURCES kanazawa_params.cpp
-  DEPS crawlbench::core)
+  DEPS crawlbench::core crawlbench::perception)

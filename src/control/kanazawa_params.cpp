@@ -6,13 +6,6 @@ namespace {
 using core::ConfigNode;
 using core::Range;
 
-void check_odd(const ConfigNode& node, std::string_view key, int value) {
-  if (node.has(key) && value % 2 == 0) {
-    node.error_at(key, "expected an odd number of cells (a kernel has a centre), found " +
-                           std::to_string(value));
-  }
-}
-
 Kinematics read_kinematics(const ConfigNode& node) {
   Kinematics k;
   node.read("body_length_m", k.body_length_m, Range::positive());
@@ -26,30 +19,6 @@ Kinematics read_kinematics(const ConfigNode& node) {
                ")");
   }
   return k;
-}
-
-GridMapParams read_grid_map(const ConfigNode& node) {
-  GridMapParams g;
-  node.read("half_length_x_m", g.half_length_x_m, Range::positive());
-  node.read("half_width_y_m", g.half_width_y_m, Range::positive());
-  node.read("resolution_m", g.resolution_m, Range::left_open(0.0, 1.0));
-  node.read("crop_radius_m", g.crop_radius_m, Range::positive());
-  node.read("gauss_k2", g.gauss_k2, Range::at_least(1));
-  node.read("gauss_sigma1_cells", g.gauss_sigma1_cells, Range::positive());
-  node.read("gauss_sigma2_cells", g.gauss_sigma2_cells, Range::positive());
-  node.read("mask_threshold_m", g.mask_threshold_m, Range::non_negative());
-  node.read("dilation_kx", g.dilation_kx, Range::at_least(1));
-  node.read("dilation_ky", g.dilation_ky, Range::at_least(1));
-  node.read("reference_kx", g.reference_kx, Range::at_least(1));
-  node.read("reference_ky", g.reference_ky, Range::at_least(1));
-  node.read("reference_sigma_cells", g.reference_sigma_cells, Range::positive());
-  node.read("traverse_threshold_m", g.traverse_threshold_m, Range::non_negative());
-  check_odd(node, "gauss_k2", g.gauss_k2);
-  check_odd(node, "dilation_kx", g.dilation_kx);
-  check_odd(node, "dilation_ky", g.dilation_ky);
-  check_odd(node, "reference_kx", g.reference_kx);
-  check_odd(node, "reference_ky", g.reference_ky);
-  return g;
 }
 
 PoseControlParams read_pose_control(const ConfigNode& node) {
@@ -73,7 +42,7 @@ KanazawaParams read_kanazawa_params(const ConfigNode& node) {
   node.allow("kind");
   node.allow("type");
   params.kinematics = read_kinematics(node.child("kinematics"));
-  params.grid_map = read_grid_map(node.child("grid_map"));
+  params.grid_map = perception::read_grid_map_params(node.child("grid_map"));
   params.pose_control = read_pose_control(node.child("pose_control"));
   return params;
 }

@@ -4,6 +4,7 @@
 /// DESIGN.md explains (w_f = 0.091 m; l_x, l_y are half-extents; kernels in cells).
 
 #include "core/config_reader.hpp"
+#include "perception/terrain_map.hpp"
 
 namespace crawlbench::control {
 
@@ -16,23 +17,8 @@ struct Kinematics {
   double pulley_radius_m = 0.082;  ///< r_p, > 0 and < l_f
 };
 
-/// The 2.5D map and its filters (Table 1, "GridMap").
-struct GridMapParams {
-  double half_length_x_m = 0.8;  ///< l_x: the map spans ±l_x in x of frame B, > 0
-  double half_width_y_m = 0.4;   ///< l_y: the map spans ±l_y in y of frame B, > 0
-  double resolution_m = 0.04;    ///< α: cell size, in (0, 1]
-  double crop_radius_m = 1.2;    ///< d_max: points farther in the XY plane are dropped, > 0
-  int gauss_k2 = 7;  ///< k_2: h_gau2 kernel k_2, h_gau1 kernel 2·k_2+1 (Eqs. 2-3), odd, >= 1
-  double gauss_sigma1_cells = 5.0;     ///< σ_1 of h_gau1, cells, > 0
-  double gauss_sigma2_cells = 5.0;     ///< σ_2 of h_gau2, cells, > 0
-  double mask_threshold_m = 0.03;      ///< d_th_ref of Eq. 4, >= 0
-  int dilation_kx = 13;                ///< k_dx of Eq. 5/6, cells, >= 1
-  int dilation_ky = 9;                 ///< k_dy of Eq. 5/6, cells, >= 1
-  int reference_kx = 25;               ///< k_refx of Eq. 8, cells, odd, >= 1
-  int reference_ky = 25;               ///< k_refy of Eq. 8, cells, odd, >= 1
-  double reference_sigma_cells = 5.0;  ///< σ_ref of Eq. 8, cells, > 0
-  double traverse_threshold_m = 0.05;  ///< d_th_trav of Eq. 10, >= 0
-};
+/// The 2.5D map and its filters (Table 1, "GridMap"): see perception/terrain_map.hpp.
+using GridMapParams = perception::GridMapParams;
 
 /// Body pose and flipper control (Table 1, "Controller", and Section 5).
 struct PoseControlParams {

@@ -1,0 +1,104 @@
+#include "perception/terrain_map.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "perception/filters.hpp"
+
+namespace crawlbench::perception {
+
+namespace {
+
+using core::ConfigNode;
+using core::Range;
+
+void check_odd(const ConfigNode& node, std::string_view key, int value) {
+  if (node.has(key) && value % 2 == 0) {
+    node.error_at(key, "expected an odd number of cells (a kernel has a centre), found " +
+                           std::to_string(value));
+  }
+}
+
+}  // namespace
+
+GridMapParams read_grid_map_params(const ConfigNode& node) {
+  GridMapParams g;
+  node.read("half_length_x_m", g.half_length_x_m, Range::positive());
+  node.read("half_width_y_m", g.half_width_y_m, Range::positive());
+  node.read("resolution_m", g.resolution_m, Range::left_open(0.0, 1.0));
+  node.read("crop_radius_m", g.crop_radius_m, Range::positive());
+  node.read("voxel_size_m", g.voxel_size_m, Range::closed(0.0, 1.0));
+  node.read("median_kernel", g.median_kernel, Range::at_least(1));
+  node.read("gauss_k2", g.gauss_k2, Range::at_least(1));
+  node.read("gauss_sigma1_cells", g.gauss_sigma1_cells, Range::positive());
+  node.read("gauss_sigma2_cells", g.gauss_sigma2_cells, Range::positive());
+  node.read("mask_threshold_m", g.mask_threshold_m, Range::non_negative());
+  node.read("dilation_kx", g.dilation_kx, Range::at_least(1));
+  node.read("dilation_ky", g.dilation_ky, Range::at_least(1));
+  node.read("reference_kx", g.reference_kx, Range::at_least(1));
+  node.read("reference_ky", g.reference_ky, Range::at_least(1));
+  node.read("reference_sigma_cells", g.reference_sigma_cells, Range::positive());
+  node.read("traverse_threshold_m", g.traverse_threshold_m, Range::non_negative());
+  check_odd(node, "median_kernel", g.median_kernel);
+  check_odd(node, "gauss_k2", g.gauss_k2);
+  check_odd(node, "dilation_kx", g.dilation_kx);
+  check_odd(node, "dilation_ky", g.dilation_ky);
+  check_odd(node, "reference_kx", g.reference_kx);
+  check_odd(node, "reference_ky", g.reference_ky);
+  if (g.half_length_x_m / g.resolution_m > 500 || g.half_width_y_m / g.resolution_m > 500) {
+    node.error("grid_map: more than 1001 cells along an axis (half-extent / resolution > 500)");
+  }
+  return g;
+}
+
+int dilation_kernel_cells(double extent_m, double resolution_m) {
+  // The 1e-9 keeps an exact multiple (e.g. 13.0000000001 from round-off) from growing by 2.
+  int k = static_cast<int>(std::ceil(extent_m / resolution_m - 1e-9));
+  if (k < 1) k = 1;
+  if (k % 2 == 0) ++k;
+  return k;
+}
+
+GridGeometry make_geometry(const GridMapParams& params) {
+  return GridGeometry(params.half_length_x_m, params.half_width_y_m, params.resolution_m);
+}
+
+void compute_reference_layers(GridMap& map, const GridMapParams& p) {
+  const LayerData& elev = map.layer(Layer::kElevation);
+  map.layer(Layer::kMedian) = median_filter(elev, p.median_kernel);
+  // Eqs. 2-3. The text says the smoothing is applied to h_elev (not h_med); we follow it.
+  map.layer(Layer::kGauss1) =
+      gaussian_filter(elev, 2 * p.gauss_k2 + 1, 2 * p.gauss_k2 + 1, p.gauss_sigma1_cells);
+  map.layer(Layer::kGauss2) = gaussian_filter(elev, p.gauss_k2, p.gauss_k2, p.gauss_sigma2_cells);
+  map.layer(Layer::kGaussDiff) = difference(map.layer(Layer::kGauss2), map.layer(Layer::kGauss1));
+  // Eq. 4.
+  map.layer(Layer::kEdgeMask) = threshold_mask(map.layer(Layer::kGaussDiff), p.mask_threshold_m);
+  // Eq. 5, with −∞ outside the mask.
+  map.layer(Layer::kMaskedDilation) = masked_dilation(
+      map.layer(Layer::kEdgeMask), map.layer(Layer::kMedian), p.dilation_kx, p.dilation_ky);
+  // Eq. 7.
+  map.layer(Layer::kDilated) = max_of(map.layer(Layer::kMaskedDilation), map.layer(Layer::kMedian));
+  // Eq. 8.
+  map.layer(Layer::kReference) = gaussian_filter(map.layer(Layer::kDilated), p.reference_kx,
+                                                 p.reference_ky, p.reference_sigma_cells);
+  // Eq. 9.
+  map.layer(Layer::kReferenceDiff) =
+      absolute_difference(map.layer(Layer::kReference), map.layer(Layer::kMedian));
+  // Eq. 10.
+  map.layer(Layer::kTraversalMask) =
+      threshold_mask(map.layer(Layer::kReferenceDiff), p.traverse_threshold_m);
+}
+
+GridMap build_map(const core::PointCloud& cloud, double roll_rad, double pitch_rad,
+                  const core::Vec3& p_RO_R, const DilationShape& shape,
+                  const GridMapParams& params) {
+  GridMap map(make_geometry(params));
+  const std::vector<core::Vec3> points_B = voxelize(
+      crop_radius(to_base_frame(cloud.points_R, roll_rad, pitch_rad, p_RO_R), params.crop_radius_m),
+      params.voxel_size_m, params.crop_radius_m);
+  map.layer(Layer::kElevation) = dilated_elevation(map.geometry(), points_B, shape);
+  compute_reference_layers(map, params);
+  return map;
+}
+
+}  // namespace crawlbench::perception

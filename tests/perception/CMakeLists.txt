@@ -1,0 +1,5 @@
+crawlbench_test(grid_map_test SOURCES grid_map_test.cpp DEPS crawlbench::perception)
+crawlbench_test(point_processing_test SOURCES point_processing_test.cpp DEPS crawlbench::perception)
+crawlbench_test(filters_test SOURCES filters_test.cpp DEPS crawlbench::perception)
+crawlbench_test(terrain_map_test SOURCES terrain_map_test.cpp DEPS crawlbench::perception)
+crawlbench_test(layer_export_test SOURCES layer_export_test.cpp DEPS crawlbench::perception)

@@ -1,0 +1,124 @@
+#include "perception/point_processing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "perception/terrain_map.hpp"
+#include "synthetic_terrain.hpp"
+
+namespace crawlbench::perception {
+namespace {
+
+using core::Vec3;
+
+TEST(ToBaseFrame, UndoesRollAndPitchAndShiftsTheOrigin) {
+  // A point 1 m ahead of a robot pitched 30° nose down lies 0.5 m below its origin in B.
+  const double pitch = core::deg_to_rad(30);
+  const auto p = to_base_frame({Vec3(1, 0, 0)}, 0.0, pitch, Vec3::Zero());
+  EXPECT_NEAR(p[0].x(), std::cos(pitch), 1e-12);
+  EXPECT_NEAR(p[0].z(), -0.5, 1e-12);
+  // Rolled 90° left side up: R's y axis points up in B.
+  const auto q = to_base_frame({Vec3(0, 1, 0)}, core::deg_to_rad(90), 0.0, Vec3::Zero());
+  EXPECT_NEAR(q[0].z(), 1.0, 1e-12);
+  // The origin O of B sits at p_RO_R in R.
+  const auto r = to_base_frame({Vec3(0, 0, 0)}, 0.0, 0.0, Vec3(0, 0, -0.05));
+  EXPECT_NEAR(r[0].z(), 0.05, 1e-12);
+}
+
+TEST(CropRadius, KeepsThePlanarDiscAndDropsNonFinite) {
+  const auto kept = crop_radius(
+      {Vec3(0.6, 0.8, 5.0), Vec3(0.61, 0.8, 0.0), Vec3(NAN, 0, 0), Vec3(0, 0, -3)}, 1.0);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[0], Vec3(0.6, 0.8, 5.0));
+  EXPECT_EQ(kept[1], Vec3(0, 0, -3));
+}
+
+TEST(Voxelize, AveragesPointsSharingAVoxel) {
+  const auto out = voxelize({Vec3(0.001, 0.002, 0.003), Vec3(0.003, 0.004, 0.005),
+                             Vec3(0.5, 0.0, 0.0), Vec3(0.001, 0.0, 0.2)},
+                            0.02, 1.0);
+  ASSERT_EQ(out.size(), 3u);
+  // Column (0, 0): z voxels 0 and 10, in z order; then column x = 25.
+  EXPECT_NEAR((out[0] - Vec3(0.002, 0.003, 0.004)).norm(), 0.0, 1e-15);
+  EXPECT_EQ(out[1], Vec3(0.001, 0.0, 0.2));
+  EXPECT_EQ(out[2], Vec3(0.5, 0.0, 0.0));
+}
+
+TEST(Voxelize, ZeroSizeKeepsEveryPoint) {
+  const std::vector<Vec3> in = {Vec3(0, 0, 0), Vec3(0, 0, 0)};
+  EXPECT_EQ(voxelize(in, 0.0, 1.0).size(), 2u);
+}
+
+// Eq. 1 on a single point, by hand. Point m = (0, 0, −r_p), r_p = 0.082, w_f = 0.091,
+// α = 0.04. A cell is raised by r_p·sqrt(1 − (dx/r_p)²) where dx is the distance from m_x to
+// the cell's footprint; it is reached when dx ≤ r_p and the footprint comes within w_f/2 in y.
+TEST(DilatedElevation, SinglePointByHand) {
+  const GridGeometry g(0.2, 0.2, 0.04);  // 11 x 11, centre (5, 5)
+  const DilationShape shape{0.082, 0.091};
+  const LayerData h = dilated_elevation(g, {Vec3(0, 0, -0.082)}, shape);
+  const double at_002 = -0.082 + std::sqrt(0.082 * 0.082 - 0.02 * 0.02);  // −0.0024764
+  const double at_006 = -0.082 + std::sqrt(0.082 * 0.082 - 0.06 * 0.06);  // −0.0261072
+  EXPECT_NEAR(at_002, -0.0024764, 1e-7);
+  EXPECT_NEAR(at_006, -0.0261072, 1e-7);
+  for (int j = 4; j <= 6; ++j) {  // y = −0.04, 0, 0.04: footprint within 0.02 ≤ 0.0455
+    EXPECT_NEAR(h(5, j), 0.0, 1e-15) << j;
+    EXPECT_NEAR(h(4, j), at_002, 1e-12);
+    EXPECT_NEAR(h(6, j), at_002, 1e-12);
+    EXPECT_NEAR(h(3, j), at_006, 1e-12);
+    EXPECT_NEAR(h(7, j), at_006, 1e-12);
+    EXPECT_TRUE(std::isnan(h(2, j)));  // x = −0.12: footprint 0.10 > r_p away
+    EXPECT_TRUE(std::isnan(h(8, j)));
+  }
+  for (int i = 0; i < 11; ++i) {  // y = ±0.08: footprint 0.06 > w_f/2 away
+    EXPECT_TRUE(std::isnan(h(i, 3)));
+    EXPECT_TRUE(std::isnan(h(i, 7)));
+  }
+}
+
+TEST(DilatedElevation, OffCentrePointAndHighestWins) {
+  const GridGeometry g(0.2, 0.2, 0.04);
+  const DilationShape shape{0.082, 0.091};
+  // m_x = 0.03 lies in the footprint [0.02, 0.06] of x = 0.04; x = 0 is 0.01 away.
+  const LayerData h = dilated_elevation(g, {Vec3(0.03, 0, 0), Vec3(0.03, 0, -0.5)}, shape);
+  EXPECT_NEAR(h(6, 5), 0.082, 1e-15);
+  EXPECT_NEAR(h(5, 5), std::sqrt(0.082 * 0.082 - 0.01 * 0.01), 1e-12);
+  // x = 0.12 (footprint from 0.10): 0.07 away.
+  EXPECT_NEAR(h(8, 5), std::sqrt(0.082 * 0.082 - 0.07 * 0.07), 1e-12);
+}
+
+// The map of a tilted robot equals that of a level robot at the same place and heading,
+// because the cloud is taken to B with the IMU's roll and pitch.
+TEST(BuildMap, TiltedRobotSeesTheSameMapAsALevelOne) {
+  const auto step = [](double x, double) { return x >= 0.35 ? 0.2 : 0.0; };
+  const Vec3 position(0.0, 0.0, 0.082);
+  const double yaw = 0.3;
+  const double roll = core::deg_to_rad(-7), pitch = core::deg_to_rad(12);
+  const core::Pose X_level = core::make_pose(position, 0, 0, yaw);
+  const core::Pose X_tilted = core::make_pose(position, roll, pitch, yaw);
+  const GridMapParams params;
+  const DilationShape shape;
+  const GridMap level =
+      build_map(test::height_field_cloud(step, X_level), 0, 0, Vec3::Zero(), shape, params);
+  const GridMap tilted =
+      build_map(test::height_field_cloud(step, X_tilted), roll, pitch, Vec3::Zero(), shape, params);
+  for (Layer layer : kAllLayers) {
+    const LayerData& a = level.layer(layer);
+    const LayerData& b = tilted.layer(layer);
+    for (Eigen::Index k = 0; k < a.size(); ++k) {
+      const double va = a.data()[k], vb = b.data()[k];
+      if (std::isnan(va) || std::isnan(vb)) {
+        EXPECT_EQ(std::isnan(va), std::isnan(vb)) << layer_name(layer) << " cell " << k;
+      } else if (std::isinf(va) || std::isinf(vb)) {
+        EXPECT_EQ(va, vb) << layer_name(layer) << " cell " << k;
+      } else {
+        EXPECT_NEAR(va, vb, 1e-9) << layer_name(layer) << " cell " << k;
+      }
+    }
+  }
+  // And the map is not trivially empty: flat ground reads 0 next to the robot.
+  EXPECT_NEAR(*level.at(Layer::kElevation, 0.0, 0.0), 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace crawlbench::perception

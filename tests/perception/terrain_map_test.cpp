@@ -1,0 +1,87 @@
+#include "perception/terrain_map.hpp"
+
+#include <gtest/gtest.h>
+
+#include "synthetic_terrain.hpp"
+
+namespace crawlbench::perception {
+namespace {
+
+using core::Vec3;
+
+TEST(DilationKernel, Equation6GivesTable1Kernels) {
+  // k_dx = (l_b/2 + l_f)/α = 12.875 -> 13, k_dy = (w_b/2 + w_f)/α = 7.9 -> 9 (next odd).
+  EXPECT_EQ(dilation_kernel_cells(0.225 + 0.29, 0.04), 13);
+  EXPECT_EQ(dilation_kernel_cells(0.225 + 0.091, 0.04), 9);
+  EXPECT_EQ(dilation_kernel_cells(0.12, 0.04), 3);
+}
+
+TEST(GridMapParams, ReaderRejectsEvenKernelsAndChecksRanges) {
+  const auto read = [](const std::string& text) {
+    return core::read_config_string(text, "t.yaml", read_grid_map_params);
+  };
+  EXPECT_EQ(read("median_kernel: 5\n").median_kernel, 5);
+  EXPECT_THROW(read("median_kernel: 4\n"), core::ConfigError);
+  EXPECT_THROW(read("resolution_m: 0\n"), core::ConfigError);
+  EXPECT_THROW(read("voxel_size_m: -0.1\n"), core::ConfigError);
+}
+
+// The robot (pulley axes at z = r_p) on flat ground 0.5 m before a 0.2 m step.
+GridMap step_map(double edge_x, double height) {
+  const auto step = [=](double x, double) { return x >= edge_x ? height : 0.0; };
+  const core::Pose X_WR = core::make_pose(Vec3(0, 0, 0.082), 0, 0, 0);
+  return build_map(test::height_field_cloud(step, X_WR), 0, 0, Vec3::Zero(), DilationShape{},
+                   GridMapParams{});
+}
+
+TEST(BuildMap, FlatGroundReadsZeroEverywhere) {
+  const GridMap map = step_map(10.0, 0.2);  // no step within reach
+  for (Layer layer : {Layer::kElevation, Layer::kMedian, Layer::kGauss1, Layer::kGauss2,
+                      Layer::kDilated, Layer::kReference}) {
+    EXPECT_NEAR(map.layer(layer).abs().maxCoeff(), 0.0, 1e-9) << layer_name(layer);
+  }
+  EXPECT_EQ(map.layer(Layer::kEdgeMask).maxCoeff(), 0.0);
+  EXPECT_EQ(map.layer(Layer::kTraversalMask).maxCoeff(), 0.0);
+  EXPECT_TRUE(std::isinf(map.layer(Layer::kMaskedDilation).maxCoeff()));
+}
+
+TEST(BuildMap, StepLayersBehaveAsInFigure5) {
+  const double edge = 0.5, height = 0.2;
+  const GridMap map = step_map(edge, height);
+  // h_elev: the dilated step top reads the step height; the ground reads 0; in front of the
+  // riser the cylinder of Eq. 1 raises the ground for r_p (8.2 cm) + half a cell.
+  EXPECT_NEAR(*map.at(Layer::kElevation, 0.2, 0.0), 0.0, 1e-9);
+  EXPECT_NEAR(*map.at(Layer::kElevation, 0.7, 0.0), height, 1e-9);
+  EXPECT_NEAR(*map.at(Layer::kElevation, 0.52, 0.0), height, 1e-9);  // cell [0.50, 0.54]
+  // Cell [0.46, 0.50] touches the riser: the full height but for the few millimetres the
+  // 13 mm sampling and the voxel centroids move the riser's top corner.
+  EXPECT_NEAR(*map.at(Layer::kElevation, 0.48, 0.0), height, 0.005);
+  EXPECT_GT(*map.at(Layer::kElevation, 0.44, 0.0), 0.1);          // 0.02–0.06 from riser
+  EXPECT_NEAR(*map.at(Layer::kElevation, 0.36, 0.0), 0.0, 1e-9);  // 0.12 from the riser
+  // The edge mask (Eq. 4) marks the top of the step near its edge, not the ground before it.
+  EXPECT_EQ(*map.at(Layer::kEdgeMask, 0.52, 0.0), 1.0);
+  EXPECT_EQ(*map.at(Layer::kEdgeMask, 0.2, 0.0), 0.0);
+  // Eq. 5/7: the dilation spreads the top height ±6 cells ahead of the masked cells.
+  EXPECT_NEAR(*map.at(Layer::kDilated, 0.32, 0.0), height, 1e-9);
+  EXPECT_NEAR(*map.at(Layer::kDilated, 0.0, 0.0), 0.0, 1e-9);
+  // Eq. 8: the reference rises smoothly before the step; Eq. 10 marks where it departs from
+  // h_med by more than 5 cm, which includes the ground just before the step.
+  const double r_far = *map.at(Layer::kReference, -0.3, 0.0);
+  const double r_near = *map.at(Layer::kReference, 0.2, 0.0);
+  EXPECT_LT(r_far, r_near);
+  EXPECT_GT(r_near, 0.05);
+  EXPECT_EQ(*map.at(Layer::kTraversalMask, 0.2, 0.0), 1.0);
+  EXPECT_EQ(*map.at(Layer::kTraversalMask, -0.7, 0.0), 0.0);
+}
+
+TEST(BuildMap, OriginOffsetMakesHeightsRelativeToThePulleyAxes) {
+  // The robot's R origin 5 cm above its pulley axes: give the offset, flat ground reads 0.
+  const auto flat = [](double, double) { return 0.0; };
+  const core::Pose X_WR = core::make_pose(Vec3(0, 0, 0.132), 0, 0, 0);
+  const GridMap map = build_map(test::height_field_cloud(flat, X_WR), 0, 0, Vec3(0, 0, -0.05),
+                                DilationShape{}, GridMapParams{});
+  EXPECT_NEAR(map.layer(Layer::kReference).abs().maxCoeff(), 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace crawlbench::perception
