@@ -37,6 +37,101 @@ void check_readable(const std::string& file, const char* what) {
   if (size == 0) throw core::FileError(std::string(what) + " file '" + file + "' is empty");
 }
 
+// Walks the header and body of a PLY file and reports a problem ("" if it is whole). Assimp 5.2
+// loops forever or crashes on some truncated binary PLY files, so they are checked first.
+std::string check_ply(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("ply", 0) != 0) return "is not a PLY file";
+  struct Property {
+    int size = 0;        // bytes of a scalar, or of a list's items
+    int count_size = 0;  // > 0 for a list: bytes of its length
+  };
+  struct Element {
+    uint64_t count = 0;
+    std::vector<Property> properties;
+  };
+  const auto type_size = [](const std::string& t) {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
+        t == "float32") {
+      return 4;
+    }
+    if (t == "double" || t == "float64") return 8;
+    return 0;
+  };
+  std::vector<Element> elements;
+  std::string format;
+  bool ended = false;
+  for (int lines = 0; lines < 10000 && std::getline(in, line); ++lines) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string word;
+    words >> word;
+    if (word == "format") {
+      words >> format;
+    } else if (word == "element") {
+      Element e;
+      std::string name;
+      if (!(words >> name >> e.count)) return "has a bad PLY element line";
+      elements.push_back(e);
+    } else if (word == "property") {
+      if (elements.empty()) return "has a PLY property before any element";
+      std::string type;
+      words >> type;
+      Property p;
+      if (type == "list") {
+        std::string count_type, item_type;
+        words >> count_type >> item_type;
+        p.count_size = type_size(count_type);
+        p.size = type_size(item_type);
+        if (p.count_size == 0) return "has an unknown PLY list type";
+      } else {
+        p.size = type_size(type);
+      }
+      if (p.size == 0) return "has an unknown PLY property type";
+      elements.back().properties.push_back(p);
+    } else if (word == "end_header") {
+      ended = true;
+      break;
+    }
+  }
+  if (!ended) return "has no PLY end_header";
+  if (format == "ascii") return "";
+  if (format != "binary_little_endian" && format != "binary_big_endian") {
+    return "has an unknown PLY format '" + format + "'";
+  }
+  const bool little = format == "binary_little_endian";
+  const auto begin = in.tellg();
+  in.seekg(0, std::ios::end);
+  const uint64_t body = static_cast<uint64_t>(in.tellg() - begin);
+  in.seekg(begin);
+  std::vector<unsigned char> data(body);
+  in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(body));
+  uint64_t at = 0;
+  for (const Element& e : elements) {
+    for (uint64_t k = 0; k < e.count; ++k) {
+      for (const Property& p : e.properties) {
+        if (p.count_size == 0) {
+          at += p.size;
+        } else {
+          if (at + p.count_size > body) return "is truncated (a binary PLY body too short)";
+          uint64_t n = 0;
+          for (int b = 0; b < p.count_size; ++b) {
+            const unsigned char byte = data[at + (little ? p.count_size - 1 - b : b)];
+            n = n << 8 | byte;
+          }
+          at += p.count_size + n * p.size;
+        }
+        if (at > body) return "is truncated (a binary PLY body too short)";
+      }
+    }
+  }
+  return "";
+}
+
 // A grid of heights: values[r * columns + c], row 0 at +y.
 struct Grid {
   int rows = 0;
@@ -150,6 +245,12 @@ Grid read_csv(const std::string& file) {
 
 Piece make_mesh_piece(const MeshSpec& spec) {
   check_readable(spec.file, "mesh");
+  std::string extension = std::filesystem::path(spec.file).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
+  if (extension == ".ply") {
+    const std::string problem = check_ply(spec.file);
+    if (!problem.empty()) throw core::FileError("mesh file '" + spec.file + "' " + problem);
+  }
   Assimp::Importer importer;
   // Keep the file's own axes: no Collada up-axis rotation; the pose in the spec places it.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);

@@ -3,3 +3,4 @@ crawlbench_test(terrain_spec_test SOURCES terrain_spec_test.cpp DEPS crawlbench:
 crawlbench_test(course_test SOURCES course_test.cpp DEPS crawlbench::terrain)
 crawlbench_test(procedural_test SOURCES procedural_test.cpp DEPS crawlbench::terrain)
 crawlbench_test(rubble_test SOURCES rubble_test.cpp DEPS crawlbench::terrain)
+crawlbench_test(mesh_file_test SOURCES mesh_file_test.cpp DEPS crawlbench::terrain PNG::PNG)
