@@ -37,6 +37,7 @@ MapSourceConfig read_map_source_config(const core::ConfigNode& node) {
   oracle.read("resolution_m", c.oracle.resolution_m, Range::closed(0.002, 1.0));
   const core::ConfigNode acc = node.child("accumulation");
   acc.read("horizon_s", c.accumulation.horizon_s, Range::left_open(0.0, 60.0));
+  acc.read("crop_radius_m", c.accumulation.crop_radius_m, Range::positive());
   const core::ConfigNode drift = acc.child("drift");
   OdometryDriftConfig& d = c.accumulation.drift;
   drift.read("scale_error", d.scale_error, Range::closed(-0.5, 0.5));
@@ -144,13 +145,15 @@ core::PointCloud AccumulatedLidarMapSource::update(const MapSourceInput& input, 
     // scan the way a real accumulator does, with odometry, not ground truth).
     StoredScan stored;
     stored.start_s = start;
-    stored.points_O.resize(scan.points_R.size());
-    stored.time_s.resize(scan.points_R.size());
+    stored.points_O.reserve(scan.points_R.size());
+    stored.time_s.reserve(scan.points_R.size());
+    const double crop2 = config_.crop_radius_m * config_.crop_radius_m;
     for (size_t i = 0; i < scan.points_R.size(); ++i) {
+      if (scan.points_R[i].head<2>().squaredNorm() > crop2) continue;
       const Pose X_OR_t =
           rolling ? interpolate_pose(X_OR_start, X_OR_, scan.time_s[i] / period) : X_OR_;
-      stored.points_O[i] = X_OR_t * scan.points_R[i];
-      stored.time_s[i] = start + scan.time_s[i];
+      stored.points_O.push_back(X_OR_t * scan.points_R[i]);
+      stored.time_s.push_back(start + scan.time_s[i]);
     }
     scans_.push_back(std::move(stored));
     last_stamp_s_ = scan.stamp_s;
@@ -170,9 +173,12 @@ core::PointCloud AccumulatedLidarMapSource::update(const MapSourceInput& input, 
   cloud.points_R.reserve(total);
   cloud.time_s.reserve(total);
   const double oldest = scans_.empty() ? input.time_s : scans_.front().start_s;
+  const double crop2 = config_.crop_radius_m * config_.crop_radius_m;
   for (const StoredScan& s : scans_) {
     for (size_t i = 0; i < s.points_O.size(); ++i) {
-      cloud.points_R.push_back(X_RO * s.points_O[i]);
+      const Vec3 p_R = X_RO * s.points_O[i];
+      if (p_R.head<2>().squaredNorm() > crop2) continue;
+      cloud.points_R.push_back(p_R);
       cloud.time_s.push_back(s.time_s[i] - oldest);
     }
   }

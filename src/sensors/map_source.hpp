@@ -49,6 +49,10 @@ struct OdometryDriftConfig {
 
 struct AccumulationConfig {
   double horizon_s = 2.0;  ///< scans younger than this are fused, s, in (0, 60]
+  /// Points farther than this from the robot (horizontally, in R) are neither stored nor
+  /// delivered, m, > 0. Default: the controller's crop radius d_max = 1.2 m plus 0.8 m of
+  /// travel, so nothing it could use is lost and the cloud stays small.
+  double crop_radius_m = 2.0;
   OdometryDriftConfig drift;
 };
 
@@ -63,8 +67,9 @@ const std::vector<std::string>& map_source_names();
 std::string map_source_name(MapSourceType type);
 
 /// Reads a `kind: map_source` block: `type:` (oracle | lidar | lidar_accumulated), `oracle:`
-/// {half_length_x_m, half_width_y_m, resolution_m}, `accumulation:` {horizon_s, drift:
-/// {scale_error, position_noise_m_per_sqrt_m, yaw_noise_deg_per_sqrt_m, yaw_bias_deg_per_m}}.
+/// {half_length_x_m, half_width_y_m, resolution_m}, `accumulation:` {horizon_s, crop_radius_m,
+/// drift: {scale_error, position_noise_m_per_sqrt_m, yaw_noise_deg_per_sqrt_m,
+/// yaw_bias_deg_per_m}}.
 MapSourceConfig read_map_source_config(const core::ConfigNode& node);
 
 /// What every source is given each control tick by the world that owns it.

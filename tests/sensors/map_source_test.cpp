@@ -87,6 +87,7 @@ TEST(AccumulatedLidarMapSource, FusesScansOfTheHorizonInTheCurrentRobotFrame) {
   scene.commit();
   AccumulationConfig config;
   config.horizon_s = 1.0;
+  config.crop_radius_m = 100.0;
   AccumulatedLidarMapSource source(noiseless_lidar(), config);
   core::Rng rng(1);
   core::PointCloud cloud;
@@ -116,6 +117,23 @@ TEST(AccumulatedLidarMapSource, FusesScansOfTheHorizonInTheCurrentRobotFrame) {
   }
   EXPECT_GT(on_post, 100);
   EXPECT_TRUE(source.X_OR().isApprox(X_WR, 1e-9));
+}
+
+TEST(AccumulatedLidarMapSource, CropsToItsRadius) {
+  auto device = make_embree_device();
+  RayScene scene(device, ground_with_post());
+  scene.commit();
+  AccumulationConfig config;
+  config.crop_radius_m = 1.0;
+  AccumulatedLidarMapSource source(noiseless_lidar(), config);
+  core::Rng rng(1);
+  core::PointCloud cloud;
+  for (int tick = 0; tick <= 10; ++tick) {
+    const double t = 0.05 * tick;
+    cloud = source.update({t, core::make_pose(Vec3(0.2 * t, 0, 0.1), 0, 0, 0), &scene}, rng);
+  }
+  ASSERT_GT(cloud.points_R.size(), 1000u);
+  for (const Vec3& p : cloud.points_R) ASSERT_LE(p.head<2>().norm(), 1.0);
 }
 
 TEST(AccumulatedLidarMapSource, DriftMisregistersOldScans) {
