@@ -33,10 +33,11 @@ class FixedController final : public FlipperController {
 /// raises the left flippers and pushes the right ones down. The leak returns the flippers to
 /// their nominal angle on level ground. Clamped to the joint limits (no wind-up).
 struct ImuLevelingParams {
-  double gain_per_s = 1.5;       ///< rad/s of flipper rate per rad of tilt, 1/s, >= 0
-  double leak_per_s = 0.2;       ///< pull back to nominal, 1/s, >= 0
-  double deadband_rad = 0.0349;  ///< tilt ignored below this, rad; YAML deadband_deg in [0, 30]
-  double nominal_rad = 0.0;      ///< rest angle of every flipper, rad; YAML nominal_deg
+  double gain_per_s = 1.5;  ///< rad/s of flipper rate per rad of tilt, 1/s, >= 0
+  double leak_per_s = 0.2;  ///< pull back to nominal, 1/s, >= 0
+  double deadband_rad =
+      core::deg_to_rad(2.0);  ///< tilt ignored below this, rad; YAML deadband_deg in [0, 30]
+  double nominal_rad = 0.0;   ///< rest angle of every flipper, rad; YAML nominal_deg
   double joint_limit_rad = 1.2217304763960306;  ///< ±70°, YAML joint_limit_deg in (0, 180)
 };
 ImuLevelingParams read_imu_leveling_params(const core::ConfigNode& node);

@@ -1,0 +1,89 @@
+#include "control/controller_factory.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "core/error.hpp"
+
+namespace crawlbench::control {
+namespace {
+
+std::string config_path(const std::string& name) {
+  return std::string(CRAWLBENCH_SOURCE_DIR) + "/configs/controllers/" + name + ".yaml";
+}
+
+TEST(ControllerConfig, EveryShippedConfigReadsAndMakesItsController) {
+  for (const std::string& type : controller_types()) {
+    const ControllerConfig config =
+        core::read_config_file(config_path(type), read_controller_config);
+    EXPECT_EQ(config.type, type);
+    const auto controller = make_controller(config);
+    EXPECT_EQ(controller->name(), type);
+  }
+}
+
+TEST(ControllerConfig, ShippedKanazawaFileEqualsTheDefaults) {
+  const ControllerConfig config =
+      core::read_config_file(config_path("kanazawa2025"), read_controller_config);
+  const auto& p = std::get<KanazawaParams>(config.params);
+  const KanazawaParams d;
+  EXPECT_EQ(p.grid_map.voxel_size_m, d.grid_map.voxel_size_m);
+  EXPECT_EQ(p.grid_map.median_kernel, d.grid_map.median_kernel);
+  EXPECT_EQ(p.pose_control.search_min_length_m, d.pose_control.search_min_length_m);
+  EXPECT_EQ(p.pose_control.contact_tolerance_m, d.pose_control.contact_tolerance_m);
+  EXPECT_EQ(p.pose_control.smooth_in_traversing, d.pose_control.smooth_in_traversing);
+  EXPECT_EQ(p.pose_control.flipper_pose, d.pose_control.flipper_pose);
+  EXPECT_NEAR(p.pose_control.search_upper_bound_rad, d.pose_control.search_upper_bound_rad, 1e-12);
+  EXPECT_EQ(p.kinematics.joint_centre_R, d.kinematics.joint_centre_R);
+}
+
+TEST(ControllerConfig, OverridesAndErrors) {
+  const auto read = [](const std::string& text) {
+    return core::read_config_string(text, "t.yaml", read_controller_config);
+  };
+  const ControllerConfig c = read(
+      "kind: controller\ntype: kanazawa2025\npose_control: {mode_min_dwell_s: 0.5, flipper_pose: "
+      "measured}\nkinematics: {joint_centre_R_m: [0, 0, -0.05]}\n");
+  const auto& p = std::get<KanazawaParams>(c.params);
+  EXPECT_EQ(p.pose_control.mode_min_dwell_s, 0.5);
+  EXPECT_EQ(p.pose_control.flipper_pose, FlipperPose::kMeasured);
+  EXPECT_EQ(p.kinematics.joint_centre_R.z(), -0.05);
+  EXPECT_THROW(read("type: kanazawa2026\n"), core::ConfigError);
+  EXPECT_THROW(read("grid_map: {traverse_threshold_m: 0.05}\n"), core::ConfigError);  // no type
+  EXPECT_THROW(read("type: kanazawa2025\npose_control: {mode_hysteresis_m: 0.06}\n"),
+               core::ConfigError);
+  EXPECT_THROW(read("type: kanazawa2025\npose_control: {flipper_pose: ideal}\n"),
+               core::ConfigError);
+  EXPECT_THROW(read("type: fixed\nangles_deg: [0, 0, 80, 0]\n"), core::ConfigError);
+  EXPECT_THROW(read("type: fixed\nangles_deg: [0, 0, 0]\n"), core::ConfigError);
+  EXPECT_THROW(read("type: imu_leveling\nnominal_deg: 75\n"), core::ConfigError);
+  const ControllerConfig f = read("type: fixed\nangles_deg: [10, -20, 30, -40]\n");
+  EXPECT_NEAR(std::get<FixedParams>(f.params).angles_rad[3], core::deg_to_rad(-40), 1e-12);
+}
+
+TEST(ControllerFactory, ByNameWithDefaultsAndSuggestions) {
+  EXPECT_EQ(make_controller("kanazawa2025")->name(), "kanazawa2025");
+  EXPECT_EQ(make_controller("imu_leveling")->name(), "imu_leveling");
+  try {
+    make_controller("kanazawa2024");
+    FAIL() << "expected an InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'kanazawa2025'"), std::string::npos);
+  }
+}
+
+TEST(Catalog, ListsEveryControllerAndCommandSource) {
+  std::set<std::string> controllers, commands;
+  for (const core::CatalogEntry& e : catalog()) {
+    if (e.category == "controller") controllers.insert(e.name);
+    if (e.category == "command source") commands.insert(e.name);
+    EXPECT_FALSE(e.description.empty());
+  }
+  EXPECT_EQ(controllers,
+            std::set<std::string>(controller_types().begin(), controller_types().end()));
+  EXPECT_EQ(commands, (std::set<std::string>{"constant", "schedule", "pure_pursuit"}));
+}
+
+}  // namespace
+}  // namespace crawlbench::control
