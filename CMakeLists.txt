@@ -65,6 +65,7 @@ endif()
 # Imported targets put their headers on the system include path, so -Werror never trips on them.
 include(cmake/CrawlbenchHelpers.cmake)
 
+include(GNUInstallDirs)
 add_subdirectory(src)
 
 if(CRAWLBENCH_BUILD_TESTS)
@@ -75,7 +76,6 @@ if(CRAWLBENCH_BUILD_TESTS)
 endif()
 
 # ---- install: binary, assets, terrains, configs ---------------------------------------------
-include(GNUInstallDirs)
 install(TARGETS crawlbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 foreach(data_dir assets terrains configs)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${data_dir})

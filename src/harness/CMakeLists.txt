@@ -1,3 +1,12 @@
 crawlbench_library(harness
   SOURCES statistics.cpp distributions.cpp metrics.cpp trial.cpp suite.cpp
   DEPS crawlbench::core TBB::tbb nlohmann_json::nlohmann_json)
+
+# The physics trial: where every layer meets. Separate from the harness mechanics so that
+# those build and test without Bullet or Embree.
+crawlbench_library(simulation_runner
+  SOURCES simulation_runner.cpp
+  DEPS crawlbench::harness crawlbench::sim crawlbench::sensors crawlbench::control
+       crawlbench::terrain crawlbench::robot)
+target_compile_definitions(crawlbench_simulation_runner PRIVATE
+  CRAWLBENCH_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/crawlbench")

@@ -1,0 +1,331 @@
+#include "harness/simulation_runner.hpp"
+
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "control/command_source.hpp"
+#include "control/controller_factory.hpp"
+#include "core/error.hpp"
+#include "harness/suite.hpp"
+#include "sensors/imu.hpp"
+#include "sensors/lidar.hpp"
+#include "sensors/lidar_config.hpp"
+#include "sensors/map_source.hpp"
+#include "sensors/ray_scene.hpp"
+#include "sim/physics_config.hpp"
+#include "sim/world.hpp"
+#include "terrain/height_oracle.hpp"
+#include "terrain/terrain_spec.hpp"
+
+#ifndef CRAWLBENCH_INSTALL_DATADIR
+#define CRAWLBENCH_INSTALL_DATADIR ""
+#endif
+
+namespace crawlbench::harness {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Everything a trial is built from, read strictly from its resolved document.
+struct TrialSetup {
+  RobotChoice robot;
+  terrain::TerrainSpec terrain;
+  sim::PhysicsConfig physics;
+  std::string controller_type = "kanazawa2025";        ///< `controller: NAME`: defaults
+  std::optional<control::ControllerConfig> controller;  ///< `controller: {type: ..., ...}`
+  control::CommandParams command = control::ConstantCommandParams{};
+  sensors::MapSourceConfig map_source;
+  sensors::LidarConfig lidar = sensors::lidar_preset("os0-64");
+  sensors::ImuConfig imu;
+  double control_rate_hz = 20.0;
+};
+
+RobotChoice read_robot_choice(const core::ConfigNode& node) {
+  RobotChoice choice;
+  if (!node.exists()) return choice;
+  if (node.is_scalar()) {
+    choice.file = node.as_string().value_or(choice.file.string());
+    return choice;
+  }
+  std::string file = choice.file.string();
+  node.read("file", file);
+  choice.file = file;
+  node.read("mass_scale", choice.mass_scale, core::Range::closed(0.2, 5.0));
+  return choice;
+}
+
+TrialSetup read_setup(const core::ConfigNode& root) {
+  TrialSetup setup;
+  // Blocks the harness itself has read already.
+  for (const char* key : {"meta", "success", "metrics", "start"}) root.allow(key);
+  setup.robot = read_robot_choice(root.child("robot"));
+  if (root.require("terrain")) setup.terrain = terrain::read_terrain_spec(root.child("terrain"));
+  setup.physics = sim::read_physics_config(root.child("physics"));
+  const core::ConfigNode controller = root.child("controller");
+  if (controller.is_scalar()) {
+    setup.controller_type = controller.as_string().value_or(setup.controller_type);
+  } else if (controller.exists()) {
+    setup.controller = control::read_controller_config(controller);
+    if (const auto* k = std::get_if<control::KanazawaParams>(&setup.controller->params)) {
+      setup.control_rate_hz = k->pose_control.control_rate_hz;
+    }
+  }
+  if (root.has("command")) setup.command = control::read_command_params(root.child("command"));
+  if (root.has("map_source")) {
+    setup.map_source = sensors::read_map_source_config(root.child("map_source"));
+  }
+  const core::ConfigNode sensor = root.child("sensor");
+  if (sensor.has("lidar")) setup.lidar = sensors::read_lidar_config(sensor.child("lidar"));
+  if (sensor.has("imu")) setup.imu = sensors::read_imu_config(sensor.child("imu"));
+  return setup;
+}
+
+harness::RobotPart to_harness_part(sim::RobotPart part) {
+  switch (part) {
+    case sim::RobotPart::kMainBelt:
+      return harness::RobotPart::kMainBelt;
+    case sim::RobotPart::kFlipperBelt:
+      return harness::RobotPart::kFlipperBelt;
+    case sim::RobotPart::kChassis:
+      return harness::RobotPart::kHull;
+    case sim::RobotPart::kSensor:
+      return harness::RobotPart::kSensor;
+    case sim::RobotPart::kFlipperSide:
+      return harness::RobotPart::kFlipperSide;
+  }
+  return harness::RobotPart::kHull;
+}
+
+/// A copy of `model` with every mass and inertia scaled (a heavier or lighter payload).
+robot::RobotModel scaled_model(const robot::RobotModel& model, double mass_scale) {
+  robot::RobotModel scaled = model;
+  for (robot::Link& link : scaled.links) {
+    link.mass_kg *= mass_scale;
+    link.inertia_L *= mass_scale;
+  }
+  return scaled;
+}
+
+/// Height of the robot's origin above the ground for a start pose: the highest terrain under
+/// the body's footprint plus the pulley radius, plus a few millimetres to settle without a drop.
+double start_height(const terrain::HeightOracle& oracle, const robot::RobotModel& model,
+                    double x, double y, double yaw) {
+  const auto& k = model.config.kinematics;
+  double ground = -std::numeric_limits<double>::infinity();
+  const core::Mat3 R = core::rot_z(yaw);
+  for (int i = -4; i <= 4; ++i) {
+    for (int j = -4; j <= 4; ++j) {
+      const core::Vec3 p = core::Vec3(x, y, 0) +
+                           R * core::Vec3(i / 8.0 * k.l_b_m, j / 8.0 * k.w_b_m, 0.0);
+      ground = std::max(ground, oracle.height_at(p.x(), p.y()));
+    }
+  }
+  if (!std::isfinite(ground)) {
+    throw core::InputError("the start position (" + std::to_string(x) + ", " +
+                           std::to_string(y) + ") is not over the terrain");
+  }
+  return ground + k.r_p_m + 0.003;
+}
+
+/// The robot's links as meshes for the ray scene (in link frames), so the robot occludes itself.
+std::vector<sensors::RayMesh> link_meshes(const robot::RobotModel& model) {
+  std::vector<sensors::RayMesh> meshes(model.links.size());
+  for (size_t i = 0; i < model.links.size(); ++i) {
+    for (const robot::CollisionShape& shape : model.links[i].collisions) {
+      const uint32_t offset = static_cast<uint32_t>(meshes[i].vertices.size());
+      meshes[i].vertices.insert(meshes[i].vertices.end(), shape.vertices_L.begin(),
+                                shape.vertices_L.end());
+      for (const auto& t : shape.triangles) {
+        meshes[i].triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+      }
+    }
+  }
+  return meshes;
+}
+
+/// Centre of mass of the whole robot in W.
+core::Vec3 centre_of_mass_W(const robot::RobotModel& model, const std::vector<core::Pose>& X_WL) {
+  core::Vec3 sum = core::Vec3::Zero();
+  double mass = 0.0;
+  for (size_t i = 0; i < model.links.size(); ++i) {
+    sum += model.links[i].mass_kg * (X_WL[i] * model.links[i].com_L);
+    mass += model.links[i].mass_kg;
+  }
+  return mass > 0 ? core::Vec3(sum / mass) : core::Vec3(X_WL[model.root_link].translation());
+}
+
+}  // namespace
+
+fs::path resolve_data_path(const fs::path& path, const fs::path& suite_dir) {
+  if (path.is_absolute()) {
+    if (fs::exists(path)) return path;
+    throw core::FileError(path.string() + ": no such file");
+  }
+  std::vector<fs::path> tried;
+  for (fs::path dir = fs::absolute(suite_dir);; dir = dir.parent_path()) {
+    tried.push_back(dir / path);
+    if (fs::exists(tried.back())) return tried.back();
+    if (dir == dir.parent_path()) break;
+  }
+  if (std::string(CRAWLBENCH_INSTALL_DATADIR).size() > 0) {
+    tried.push_back(fs::path(CRAWLBENCH_INSTALL_DATADIR) / path);
+    if (fs::exists(tried.back())) return tried.back();
+  }
+  throw core::FileError(path.string() + ": not found relative to " + suite_dir.string() +
+                        ", its parent folders or the installed data (" +
+                        std::to_string(tried.size()) + " places)");
+}
+
+SimulationRunner::SimulationRunner(fs::path suite_dir)
+    : suite_dir_(std::move(suite_dir)), device_(sensors::make_embree_device()) {}
+
+SimulationRunner::~SimulationRunner() = default;
+
+std::shared_ptr<const robot::RobotModel> SimulationRunner::robot_model(const fs::path& file) const {
+  const fs::path resolved = fs::canonical(resolve_data_path(file, suite_dir_));
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = models_.find(resolved);
+  if (it != models_.end()) return it->second;
+  auto model = std::make_shared<const robot::RobotModel>(robot::load_robot(resolved));
+  models_.emplace(resolved, model);
+  return model;
+}
+
+TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& context) const {
+  auto document = core::ConfigDocument::load_string(trial.resolved_yaml, "trial " + trial.id);
+  const TrialSetup setup = read_setup(document->root());
+  document->finish();
+
+  core::Rng rng(trial.seed);
+  core::Rng terrain_rng = rng.stream("terrain");
+  core::Rng map_rng = rng.stream("map_source");
+  core::Rng imu_rng = rng.stream("imu");
+
+  const terrain::TerrainMesh mesh = terrain::generate_terrain(setup.terrain, terrain_rng);
+  const terrain::HeightOracle oracle(mesh);
+
+  std::shared_ptr<const robot::RobotModel> shared_model = robot_model(setup.robot.file);
+  std::optional<robot::RobotModel> own_model;
+  if (setup.robot.mass_scale != 1.0) own_model = scaled_model(*shared_model, setup.robot.mass_scale);
+  const robot::RobotModel& model = own_model ? *own_model : *shared_model;
+
+  const StartPose& start = trial.start;
+  const double z = start.z_m ? *start.z_m
+                             : start_height(oracle, model, start.x_m, start.y_m, start.yaw_rad);
+  const core::Pose X_WR_start =
+      core::make_pose(core::Vec3(start.x_m, start.y_m, z), 0.0, 0.0, start.yaw_rad);
+
+  sim::World world(model, mesh, setup.physics, X_WR_start);
+
+  // The ray scene is built only for LiDAR map sources: the oracle needs no rays.
+  std::unique_ptr<sensors::RayScene> scene;
+  const std::vector<double> zero_joints(model.joints.size(), 0.0);
+  const std::vector<core::Pose> X_RL_all = model.link_poses_root(zero_joints);
+  const core::Pose X_RL =
+      model.lidar_link >= 0 ? X_RL_all[model.lidar_link] : core::Pose::Identity();
+  if (setup.map_source.type != sensors::MapSourceType::kOracle) {
+    scene = std::make_unique<sensors::RayScene>(device_, mesh);
+    for (const sensors::RayMesh& link_mesh : link_meshes(model)) scene->add_robot_link(link_mesh);
+  }
+  const sensors::Lidar lidar(setup.lidar, X_RL);
+  std::unique_ptr<sensors::MapSource> map_source = sensors::make_map_source(
+      setup.map_source, lidar, [&oracle](double x, double y) { return oracle.height_at(x, y); });
+  sensors::Imu imu(setup.imu, imu_rng);
+
+  std::unique_ptr<control::FlipperController> controller =
+      setup.controller ? control::make_controller(*setup.controller)
+                       : control::make_controller(setup.controller_type);
+  std::unique_ptr<control::CommandSource> command = control::make_command_source(setup.command);
+  control::Kinematics kinematics;
+  kinematics.body_length_m = model.config.kinematics.l_b_m;
+  kinematics.body_width_m = model.config.kinematics.w_b_m;
+  kinematics.flipper_length_m = model.config.kinematics.l_f_m;
+  kinematics.flipper_width_m = model.config.kinematics.w_f_m;
+  kinematics.pulley_radius_m = model.config.kinematics.r_p_m;
+
+  MetricsConfig metrics_config = trial.metrics;
+  metrics_config.robot_mass_kg = world.robot_mass_kg();
+  MetricsObserver observer(trial.success, metrics_config, context.record_trajectory);
+
+  const int steps_per_tick =
+      std::max(1, static_cast<int>(std::lround(1.0 / setup.control_rate_hz / world.dt_s())));
+  StepSample sample;  // reused every step: no allocation in the loop once contacts have grown
+  control::ControlOutput output;
+  std::string mode;
+  try {
+    while (!observer.done()) {
+      if (context.should_stop()) {
+        if (context.cancelled()) throw std::runtime_error("cancelled");
+        observer.fail("wall-clock limit of " + std::to_string(context.wall_time_limit_s) +
+                      " s exceeded at simulated time " + std::to_string(world.time_s()) + " s");
+        break;
+      }
+      // One control tick (§4.1): sensors, map source, controller, command.
+      const double t = world.time_s();
+      const core::Pose X_WR = world.X_WR();
+      if (scene) {
+        scene->set_robot_link_poses(world.link_poses_W());
+        const std::vector<core::Pose> pieces = world.loose_piece_poses_W();
+        for (size_t i = 0; i < pieces.size(); ++i) scene->set_debris_pose(static_cast<int>(i), pieces[i]);
+        scene->commit();
+      }
+      const core::PointCloud cloud = map_source->update({t, X_WR, scene.get()}, map_rng);
+      const sensors::ImuReading reading = imu.read(X_WR, world.twist().w_W, t, imu_rng);
+      const std::array<sim::JointState, 4> joints = world.flipper_states();
+      control::ControlInput input;
+      input.time_s = t;
+      input.cloud = &cloud;
+      input.roll_rad = reading.roll_rad;
+      input.pitch_rad = reading.pitch_rad;
+      for (int f = 0; f < 4; ++f) {
+        input.joint_angles_rad[f] = joints[f].angle_rad;
+        input.joint_velocities_radps[f] = joints[f].velocity_radps;
+      }
+      // The command source steers on the simulation's pose: ideal odometry, documented.
+      input.command = command->command(t, X_WR);
+      input.kinematics = &kinematics;
+      output = controller->tick(input);
+      world.set_flipper_targets(output.joint_targets_rad);
+      world.set_velocity_command(output.belt_speed_override_mps.value_or(input.command.v_mps),
+                                 input.command.omega_radps);
+      mode = std::string(control::mode_name(output.mode));
+
+      for (int k = 0; k < steps_per_tick && !observer.done(); ++k) {
+        world.step();
+        const sim::Twist twist = world.twist();
+        const std::array<sim::JointState, 4> state = world.flipper_states();
+        const std::vector<core::Pose> X_WL = world.link_poses_W();
+        sample.time_s = world.time_s();
+        sample.X_WR = world.X_WR();
+        sample.v_WR_W = twist.v_W;
+        sample.w_WR_W = twist.w_W;
+        sample.p_WCm = centre_of_mass_W(model, X_WL);
+        for (int f = 0; f < 4; ++f) {
+          sample.joint_angle_rad[f] = state[f].angle_rad;
+          sample.joint_target_rad[f] = output.joint_targets_rad[f];
+          sample.joint_torque_Nm[f] = state[f].torque_Nm;
+          sample.joint_velocity_radps[f] = state[f].velocity_radps;
+        }
+        sample.mode = mode;
+        sample.contacts.clear();
+        for (const sim::Contact& c : world.contacts()) {
+          sample.contacts.push_back(
+              {to_harness_part(c.part), c.flipper, c.p_W, c.n_W, c.normal_impulse_Ns});
+        }
+        observer.observe(sample);
+      }
+    }
+  } catch (const sim::DivergenceError& e) {
+    observer.fail(std::string("physics diverged: ") + e.what());
+  }
+  return result_from_observer(observer, context.record_trajectory);
+}
+
+RunnerFactory simulation_runner_factory() {
+  return [](const SuiteSpec& suite) -> std::unique_ptr<TrialRunner> {
+    return std::make_unique<SimulationRunner>(suite.file.parent_path());
+  };
+}
+
+}  // namespace crawlbench::harness

@@ -1,0 +1,51 @@
+#pragma once
+/// The physics trial: terrain, Bullet world, sensors, map source, controller and command source
+/// of one trial, stepped until its success criteria end it. This is the TrialRunner the
+/// `crawlbench run` command uses; it is the only place where every layer meets.
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "harness/trial.hpp"
+#include "robot/robot_model.hpp"
+#include "sensors/embree_device.hpp"
+
+namespace crawlbench::harness {
+
+/// The `robot:` block of a trial: which robot.yaml, and per-trial changes to it.
+struct RobotChoice {
+  std::filesystem::path file = "assets/crawler/robot.yaml";  ///< robot.yaml; data-path rules
+  double mass_scale = 1.0;  ///< every link's mass and inertia times this, in [0.2, 5]
+};
+
+/// Finds a data file named in a suite: absolute; else relative to `suite_dir` or one of its
+/// ancestors (so `assets/crawler/robot.yaml` works from `configs/suites/`); else under the
+/// installed data folder. Throws core::FileError listing where it looked.
+std::filesystem::path resolve_data_path(const std::filesystem::path& path,
+                                        const std::filesystem::path& suite_dir);
+
+class SimulationRunner final : public TrialRunner {
+ public:
+  /// `suite_dir` resolves relative paths in the trials' blocks (robot files, meshes).
+  explicit SimulationRunner(std::filesystem::path suite_dir);
+  ~SimulationRunner() override;
+
+  TrialResult run(const Trial& trial, const TrialContext& context) const override;
+
+ private:
+  /// The robot model of a robot.yaml, loaded once and shared by every trial (thread-safe).
+  std::shared_ptr<const robot::RobotModel> robot_model(const std::filesystem::path& file) const;
+
+  std::filesystem::path suite_dir_;
+  std::shared_ptr<const sensors::EmbreeDevice> device_;  // one per process (DESIGN.md)
+  mutable std::mutex mutex_;                             // guards models_
+  mutable std::map<std::filesystem::path, std::shared_ptr<const robot::RobotModel>> models_;
+};
+
+/// The factory `crawlbench run` hands the scheduler.
+RunnerFactory simulation_runner_factory();
+
+}  // namespace crawlbench::harness
