@@ -1,0 +1,108 @@
+#include "app/run_command.hpp"
+
+#include <csignal>
+#include <iostream>
+#include <memory>
+
+#include "harness/run.hpp"
+
+namespace crawlbench::app {
+namespace {
+
+// SIGINT must reach the batch from a signal handler, which can only see process-wide state:
+// this flag is the one place where that is unavoidable. Only `run` installs the handler.
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void on_sigint(int) {
+  g_interrupted.store(true);
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
+}
+
+}  // namespace
+
+harness::RunnerFactory default_runner_factory() {
+  return [](const harness::SuiteSpec& suite) -> std::unique_ptr<harness::TrialRunner> {
+    throw core::InputError(
+        "this build of crawlbench has no physics trial runner linked in yet, so suite '" +
+        suite.name + "' cannot run (use --list to see its trials)");
+  };
+}
+
+void add_run_command(CLI::App& app, CommandResult& result) {
+  add_run_command(app, result, default_runner_factory());
+}
+
+void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactory factory) {
+  CLI::App* command = app.add_subcommand(
+      "run",
+      "Run a suite's trials in parallel and write trials.jsonl, trials.csv, summary.json, "
+      "summary.md and the suite as run into the output folder; print the summary table");
+  auto options = std::make_shared<harness::RunOptions>();
+  auto suite = std::make_shared<std::string>();
+  auto output = std::make_shared<std::string>();
+  auto shard = std::make_shared<std::string>();
+  auto record = std::make_shared<std::string>("none");
+  auto trials = std::make_shared<int64_t>(-1);
+  auto wall = std::make_shared<double>(-1.0);
+  auto quiet = std::make_shared<bool>(false);
+  auto terrain_dirs = std::make_shared<std::vector<std::string>>();
+  command->add_option("suite", *suite, "The suite file (kind: suite)")->required();
+  command->add_option("-o,--output", *output,
+                      "Output folder (default results/<suite>-<UTC timestamp>/)");
+  command->add_option("-j,--jobs", options->jobs, "Parallel workers (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_flag("--list", options->list, "Print the expanded trials and run nothing");
+  command->add_option("--filter", options->selection.filter,
+                      "Run only scenarios or trial ids matching this glob (e.g. 'step_*')");
+  command
+      ->add_option("--trials", *trials,
+                   "Repetitions per scenario (grid point), overriding the suite's")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--trial", options->selection.trial_id,
+                      "Run one trial by id (scenario#index), e.g. to re-run a failure");
+  command->add_option("--shard", *shard,
+                      "Run shard I of N (I/N, 0 <= I < N): every N-th trial from the I-th");
+  command->add_flag("--isolate", options->isolate,
+                    "Run each trial in a worker process, so a crash is recorded, not fatal");
+  command
+      ->add_option("--record", *record,
+                   "Save 20 Hz trajectories: all, failures or none (default none)")
+      ->check(CLI::IsMember({"all", "failures", "none"}));
+  command->add_flag("--resume", options->resume,
+                    "Continue a run in the output folder: skip the trials already recorded");
+  command
+      ->add_option("--wall-limit", *wall,
+                   "Wall-clock limit per trial in seconds (default: the suite's limits)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--terrain-dir", *terrain_dirs,
+                      "Extra folder to look up 'terrain: NAME' in (repeatable)");
+  command->add_flag("-q,--quiet", *quiet, "No progress output");
+  command->callback([=, &result]() {
+    harness::RunOptions o = *options;
+    o.suite_file = *suite;
+    o.output_dir = *output;
+    if (*trials > 0) o.selection.trials = static_cast<uint64_t>(*trials);
+    if (!shard->empty()) {
+      std::tie(o.selection.shard_index, o.selection.shard_count) = harness::parse_shard(*shard);
+    }
+    o.record = harness::record_mode_from_string(*record);
+    if (*wall >= 0) o.wall_time_limit_s = *wall;
+    for (const auto& d : *terrain_dirs) o.terrain_dirs.emplace_back(d);
+    if (*quiet) o.progress = harness::ProgressMode::kQuiet;
+    o.command_line = "crawlbench run " + *suite;
+    g_interrupted.store(false);
+    auto previous = std::signal(SIGINT, on_sigint);
+    harness::RunReport report;
+    try {
+      report = harness::run_suite(o, factory, std::cout, std::cerr, &g_interrupted);
+    } catch (...) {
+      std::signal(SIGINT, previous);
+      throw;
+    }
+    std::signal(SIGINT, previous);
+    result.exit_code =
+        report.exit_code == 0 ? core::ExitCode::kOk : static_cast<core::ExitCode>(report.exit_code);
+  });
+}
+
+}  // namespace crawlbench::app

@@ -1,0 +1,19 @@
+#pragma once
+/// `crawlbench run SUITE`: runs a suite's trials in parallel and writes its results.
+
+#include <CLI/CLI.hpp>
+
+#include "app/commands.hpp"
+#include "harness/trial.hpp"
+
+namespace crawlbench::app {
+
+/// The runner of real trials (sim + sensors + control). Until the physics trial is linked in,
+/// it refuses to run and says so; `--list` works regardless.
+harness::RunnerFactory default_runner_factory();
+
+void add_run_command(CLI::App& app, CommandResult& result);
+/// As above with another runner (tests use a synthetic one).
+void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactory factory);
+
+}  // namespace crawlbench::app

@@ -1,0 +1,239 @@
+#include "harness/aggregate.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/frames.hpp"
+#include "harness/statistics.hpp"
+
+namespace crawlbench::harness {
+namespace {
+
+using nlohmann::json;
+
+json number(const std::optional<double>& x) {
+  return x && std::isfinite(*x) ? json(*x) : json(nullptr);
+}
+
+std::vector<double> metric_values(const std::vector<const json*>& records, const char* key) {
+  std::vector<double> v;
+  for (const json* r : records) {
+    if (!r->contains("metrics")) continue;
+    const json& m = (*r)["metrics"];
+    if (m.contains(key) && m[key].is_number()) v.push_back(m[key].get<double>());
+  }
+  return v;
+}
+
+bool is_success(const json& r) { return r.value("outcome", "") == "success"; }
+
+/// The statistics of one group of trials.
+json group_stats(const std::vector<const json*>& group, const StatisticsConfig& stats) {
+  json g = json::object();
+  const size_t n = group.size();
+  size_t successes = 0, errors = 0, started_in_goal = 0, with_collision = 0;
+  std::map<std::string, size_t> outcomes;
+  double sim_time = 0.0, wall_time = 0.0;
+  for (const json* r : group) {
+    const std::string outcome = r->value("outcome", "error");
+    ++outcomes[outcome];
+    if (outcome == "success") ++successes;
+    if (outcome == "error") ++errors;
+    if (r->contains("flags")) {
+      for (const auto& f : (*r)["flags"]) started_in_goal += f == "started_in_goal" ? 1 : 0;
+    }
+    const json& m = r->contains("metrics") ? (*r)["metrics"] : json::object();
+    if (m.value("hull_collisions", 0) > 0) ++with_collision;
+    if (m.contains("sim_time_s") && m["sim_time_s"].is_number())
+      sim_time += m["sim_time_s"].get<double>();
+    if (r->contains("wall_time_s") && (*r)["wall_time_s"].is_number()) {
+      wall_time += (*r)["wall_time_s"].get<double>();
+    }
+  }
+  g["trials"] = n;
+  g["successes"] = successes;
+  g["errors"] = errors;
+  g["started_in_goal"] = started_in_goal;
+  g["outcomes"] = outcomes;
+  g["success_rate"] = n ? json(static_cast<double>(successes) / n) : json(nullptr);
+  const Interval w = wilson_interval(successes, n, stats.confidence);
+  g["success_interval"] = {{"lower", w.lower},
+                           {"upper", w.upper},
+                           {"confidence", stats.confidence},
+                           {"method", "wilson"}};
+  g["reliability"] = {
+      {"demonstrated", demonstrated_reliability(n, n - successes, stats.reliability_confidence)},
+      {"confidence", stats.reliability_confidence},
+      {"method", "clopper-pearson lower bound"}};
+  const auto collisions = metric_values(group, "hull_collisions");
+  g["collision_rate"] = number(mean(collisions));  // hull collisions per trial
+  g["trials_with_collision"] = with_collision;
+  g["flipper_frontal_impacts_per_trial"] =
+      number(mean(metric_values(group, "flipper_frontal_impacts")));
+  json tilt = json::object();
+  for (const char* key : {"max_abs_pitch_rad", "max_abs_roll_rad", "max_tilt_rad"}) {
+    const auto v = metric_values(group, key);
+    tilt[key] = {{"p50", number(percentile(v, 50))},
+                 {"p95", number(percentile(v, 95))},
+                 {"max", number(percentile(v, 100))}};
+  }
+  g["tilt"] = tilt;
+  std::vector<const json*> successful;
+  for (const json* r : group) {
+    if (is_success(*r)) successful.push_back(r);
+  }
+  const auto ttg = metric_values(successful, "time_to_goal_s");
+  g["time_to_goal_s"] = {{"mean", number(mean(ttg))},
+                         {"p50", number(percentile(ttg, 50))},
+                         {"p95", number(percentile(ttg, 95))}};
+  g["distance_made_good_m"] = {
+      {"mean", number(mean(metric_values(group, "distance_made_good_m")))}};
+  g["joint_energy_J"] = {{"mean", number(mean(metric_values(group, "joint_energy_J")))}};
+  g["mode_switches"] = {{"mean", number(mean(metric_values(group, "mode_switches")))}};
+  g["min_stability_angle_rad"] = {
+      {"p05", number(percentile(metric_values(group, "min_stability_angle_rad"), 5))}};
+  g["sim_time_s"] = sim_time;
+  g["wall_time_s"] = wall_time;
+  g["real_time_factor"] = wall_time > 0 ? json(sim_time / wall_time) : json(nullptr);
+  return g;
+}
+
+/// Bins of every parameter found in the group's records.
+json parameter_bins(const std::vector<const json*>& group, const StatisticsConfig& stats) {
+  std::set<std::string> keys;
+  for (const json* r : group) {
+    if (!r->contains("parameters")) continue;
+    for (const auto& [key, value] : (*r)["parameters"].items()) keys.insert(key);
+  }
+  json out = json::array();
+  for (const std::string& key : keys) {
+    std::vector<const json*> with;
+    bool numeric = true;
+    for (const json* r : group) {
+      const json& p = (*r)["parameters"];
+      if (!p.contains(key)) continue;
+      with.push_back(r);
+      if (!p[key].is_number()) numeric = false;
+    }
+    std::vector<Bin> bins;
+    if (numeric) {
+      std::vector<double> values;
+      for (const json* r : with) values.push_back((*r)["parameters"][key].get<double>());
+      bins = bin_numeric(values, static_cast<size_t>(stats.bins));
+    } else {
+      std::vector<std::string> values;
+      for (const json* r : with) {
+        const json& v = (*r)["parameters"][key];
+        values.push_back(v.is_string() ? v.get<std::string>() : v.dump());
+      }
+      bins = bin_categorical(values);
+    }
+    json p = {{"parameter", key}, {"bins", json::array()}};
+    for (const Bin& b : bins) {
+      std::vector<const json*> members;
+      for (size_t i : b.members) members.push_back(with[i]);
+      json s = group_stats(members, stats);
+      json bin = {{"label", b.label},
+                  {"lower", number(b.lower)},
+                  {"upper", number(b.upper)},
+                  {"trials", s["trials"]},
+                  {"successes", s["successes"]},
+                  {"success_rate", s["success_rate"]},
+                  {"success_interval", s["success_interval"]},
+                  {"collision_rate", s["collision_rate"]},
+                  {"p95_max_abs_pitch_rad", s["tilt"]["max_abs_pitch_rad"]["p95"]},
+                  {"p95_max_abs_roll_rad", s["tilt"]["max_abs_roll_rad"]["p95"]},
+                  {"time_to_goal_mean_s", s["time_to_goal_s"]["mean"]}};
+      p["bins"].push_back(bin);
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::string fixed(const json& v, int digits, double scale = 1.0) {
+  if (!v.is_number()) return "–";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << v.get<double>() * scale;
+  return out.str();
+}
+
+std::string rate_cell(const json& g) {
+  if (!g["success_rate"].is_number()) return "–";
+  return fixed(g["success_rate"], 2) + " [" + fixed(g["success_interval"]["lower"], 2) + ", " +
+         fixed(g["success_interval"]["upper"], 2) + "]";
+}
+
+}  // namespace
+
+json summarize(const std::vector<json>& records, const std::vector<std::string>& scenario_order,
+               const StatisticsConfig& stats) {
+  std::vector<std::string> order = scenario_order;
+  std::map<std::string, std::vector<const json*>> by_scenario;
+  std::vector<const json*> all;
+  for (const json& r : records) {
+    const std::string s = r.value("scenario", "");
+    if (std::find(order.begin(), order.end(), s) == order.end()) order.push_back(s);
+    by_scenario[s].push_back(&r);
+    all.push_back(&r);
+  }
+  json summary = json::object();
+  summary["statistics"] = {{"confidence", stats.confidence},
+                           {"reliability_confidence", stats.reliability_confidence},
+                           {"bins", stats.bins}};
+  json overall = group_stats(all, stats);
+  overall["parameters"] = parameter_bins(all, stats);
+  summary["overall"] = overall;
+  summary["scenarios"] = json::array();
+  for (const std::string& name : order) {
+    if (!by_scenario.count(name)) continue;
+    json g = group_stats(by_scenario[name], stats);
+    g["scenario"] = name;
+    g["parameters"] = parameter_bins(by_scenario[name], stats);
+    summary["scenarios"].push_back(g);
+  }
+  return summary;
+}
+
+std::string summary_markdown(const json& summary) {
+  const double deg = 180.0 / core::kPi;
+  std::ostringstream out;
+  const json& st = summary["statistics"];
+  out << "| scenario | trials | success rate [" << fixed(st["confidence"], 0, 100)
+      << "% Wilson] | reliability @" << fixed(st["reliability_confidence"], 0, 100)
+      << "% | errors | collisions/trial | p95 max pitch (deg) | p95 max roll (deg) | time to "
+         "goal (s) |\n";
+  out << "|---|---:|---|---:|---:|---:|---:|---:|---:|\n";
+  auto row = [&](const std::string& name, const json& g) {
+    out << "| " << name << " | " << g["trials"].get<size_t>() << " | " << rate_cell(g) << " | "
+        << fixed(g["reliability"]["demonstrated"], 3) << " | " << g["errors"].get<size_t>() << " | "
+        << fixed(g["collision_rate"], 2) << " | "
+        << fixed(g["tilt"]["max_abs_pitch_rad"]["p95"], 1, deg) << " | "
+        << fixed(g["tilt"]["max_abs_roll_rad"]["p95"], 1, deg) << " | "
+        << fixed(g["time_to_goal_s"]["mean"], 2) << " |\n";
+  };
+  for (const json& g : summary["scenarios"]) row(g["scenario"].get<std::string>(), g);
+  row("**all**", summary["overall"]);
+  bool any_bins = false;
+  for (const json& g : summary["scenarios"]) {
+    for (const json& p : g["parameters"]) {
+      if (!any_bins) out << "\n## By parameter\n";
+      any_bins = true;
+      out << "\n**" << g["scenario"].get<std::string>() << "** — `"
+          << p["parameter"].get<std::string>() << "`\n\n";
+      out << "| bin | trials | success rate | collisions/trial | p95 max pitch (deg) |\n";
+      out << "|---|---:|---|---:|---:|\n";
+      for (const json& b : p["bins"]) {
+        out << "| " << b["label"].get<std::string>() << " | " << b["trials"].get<size_t>() << " | "
+            << rate_cell(b) << " | " << fixed(b["collision_rate"], 2) << " | "
+            << fixed(b["p95_max_abs_pitch_rad"], 1, deg) << " |\n";
+      }
+    }
+  }
+  return out.str();
+}
+
+}  // namespace crawlbench::harness

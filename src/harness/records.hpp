@@ -1,0 +1,72 @@
+#pragma once
+/// Trial records (one JSON object per trial, the lines of trials.jsonl), trajectory files and
+/// the CSV view. Records never hold NaN: undefined values are null. Field reference:
+/// src/harness/README.md, "Trial records".
+
+#include <filesystem>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "harness/trial.hpp"
+
+namespace crawlbench::harness {
+
+/// The fields of a record that depend on the machine and the moment, not on the inputs.
+/// Everything else is byte-identical for the same binary and inputs.
+const std::vector<std::string>& wall_time_fields();
+
+/// The record of one finished trial.
+nlohmann::json trial_record(const Trial& trial, const TrialResult& result);
+
+/// The record of a trial that could not even be resolved (its drawn values broke a rule).
+nlohmann::json unresolved_trial_record(const std::string& suite, const std::string& scenario,
+                                       uint64_t index, uint64_t seed, const std::string& message);
+
+/// A copy of `record` without wall_time_fields(), for comparisons.
+nlohmann::json without_wall_time(nlohmann::json record);
+
+/// One line of trials.jsonl (compact, '\n'-terminated).
+std::string record_line(const nlohmann::json& record);
+
+/// Reads trials.jsonl. A last line cut short by a kill is dropped (counted in `dropped`);
+/// a bad line elsewhere throws core::FileError naming the file and line.
+std::vector<nlohmann::json> read_records(const std::filesystem::path& file,
+                                         size_t* dropped = nullptr);
+
+/// Sorts records by scenario (in `scenario_order`, unknown names last, alphabetical) and
+/// trial index.
+void sort_records(std::vector<nlohmann::json>& records,
+                  const std::vector<std::string>& scenario_order);
+
+/// Appends records to trials.jsonl, one line each, flushed to the kernel before returning,
+/// so that a kill (even SIGKILL) loses only trials still in flight. Thread-safe.
+class RecordWriter {
+ public:
+  explicit RecordWriter(const std::filesystem::path& file);
+  ~RecordWriter();
+  RecordWriter(const RecordWriter&) = delete;
+  RecordWriter& operator=(const RecordWriter&) = delete;
+  void append(const nlohmann::json& record);
+
+ private:
+  std::mutex mutex_;
+  int fd_ = -1;
+  std::filesystem::path file_;
+};
+
+/// Writes a file atomically (temporary file, then rename).
+void write_file_atomically(const std::filesystem::path& file, const std::string& content);
+
+/// The CSV view of records: fixed identity columns, then every metric and parameter
+/// (flattened with '.'), then the wall-time columns. RFC 4180 quoting.
+std::string records_csv(const std::vector<nlohmann::json>& records);
+
+/// Trajectory CSV text (columns in the README, "Trajectory columns").
+std::string trajectory_csv(const std::vector<TrajectoryRow>& rows);
+
+/// "scenario#3" -> "scenario__3.csv": a file name without shell-special characters.
+std::string trajectory_file_name(const std::string& trial_id);
+
+}  // namespace crawlbench::harness

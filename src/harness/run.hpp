@@ -1,0 +1,61 @@
+#pragma once
+/// `crawlbench run` and `crawlbench merge` as library functions: options in, files and an
+/// exit code out. The command-line files in src/app only parse options into these.
+
+#include <atomic>
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "harness/suite.hpp"
+#include "harness/trial.hpp"
+
+namespace crawlbench::harness {
+
+enum class RecordMode { kNone, kFailures, kAll };
+RecordMode record_mode_from_string(const std::string& text);  ///< none, failures, all
+
+enum class ProgressMode { kAuto, kBar, kLines, kQuiet };
+
+struct RunOptions {
+  std::filesystem::path suite_file;
+  std::filesystem::path output_dir;  ///< empty = results/<suite>-<UTC timestamp>/
+  int jobs = 0;                      ///< <= 0 = all cores
+  TrialSelection selection;
+  bool list = false;  ///< print the expanded trials, run nothing
+  bool isolate = false;
+  RecordMode record = RecordMode::kNone;
+  bool resume = false;
+  ProgressMode progress = ProgressMode::kAuto;
+  std::optional<double> wall_time_limit_s;  ///< overrides the suite's limits.wall_time_s
+  std::vector<std::filesystem::path> terrain_dirs;
+  std::string command_line;  ///< stored in run.json
+};
+
+/// What a run did.
+struct RunReport {
+  int exit_code = 0;  ///< 0 done; 130 interrupted (SIGINT), summary of what finished
+  std::filesystem::path output_dir;
+  size_t trials_total = 0;    ///< selected
+  size_t trials_run = 0;      ///< finished in this invocation
+  size_t trials_skipped = 0;  ///< already recorded (--resume)
+};
+
+/// Runs (or lists) a suite. Throws core::InputError for bad input (suite, options, an output
+/// folder that belongs to another suite). `cancel` is polled; set it to stop cleanly.
+RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std::ostream& out,
+                    std::ostream& err, const std::atomic<bool>* cancel = nullptr);
+
+/// Merges the outputs of shards into `output_dir`: refuses shards of different suites or tool
+/// versions, drops duplicate trials (the same trial id in two shards), sorts by trial id and
+/// writes every output file again. Returns the number of trials merged.
+size_t merge_results(const std::vector<std::filesystem::path>& inputs,
+                     const std::filesystem::path& output_dir, std::ostream& out, std::ostream& err);
+
+/// Rewrites trials.jsonl sorted, and trials.csv, summary.json and summary.md, from the
+/// records in `dir` (with run.json there). Returns summary.md's text.
+std::string write_summaries(const std::filesystem::path& dir);
+
+}  // namespace crawlbench::harness

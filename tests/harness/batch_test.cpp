@@ -1,0 +1,325 @@
+// The harness end to end with the synthetic test runner (no physics): determinism across -j
+// and shards, resume after SIGKILL, SIGINT, errors that do not stop the batch, isolation.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "app/run_command.hpp"
+#include "harness/records.hpp"
+#include "harness/run.hpp"
+#include "synthetic_runner.hpp"
+
+namespace crawlbench::harness {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+RunnerFactory synthetic() {
+  return [](const SuiteSpec&) { return std::make_unique<testing::SyntheticRunner>(); };
+}
+
+constexpr const char* kSuite = R"(kind: suite
+name: synthetic
+seed: 2024
+success:
+  goal: {x_min_m: 2.0}
+  time_limit_s: 8
+  tilt_limit_deg: 60
+  stuck: {distance_m: 0.05, window_s: 3}
+command: {v_mps: 0.5}
+physics: {dt_s: 0.01}
+statistics: {confidence: 0.95, reliability_confidence: 0.9, bins: 3}
+scenarios:
+  - name: step
+    terrain: {type: synthetic, height_m: {grid: [0.1, 0.25, 0.4]}}
+    trials: 6
+  - name: random
+    terrain: {type: synthetic, height_m: {uniform: [0.1, 0.4]}}
+    robot: {mass_kg: {normal: [47, 2], clip: [40, 55]}}
+    trials: 12
+)";
+
+class Batch : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("crawlbench_batch_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  fs::path write_suite(const std::string& text, const std::string& name = "suite.yaml") {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  RunReport run(const fs::path& suite, const fs::path& out, int jobs, TrialSelection selection = {},
+                bool isolate = false, bool resume = false, RecordMode record = RecordMode::kNone) {
+    RunOptions o;
+    o.suite_file = suite;
+    o.output_dir = out;
+    o.jobs = jobs;
+    o.selection = selection;
+    o.isolate = isolate;
+    o.resume = resume;
+    o.record = record;
+    o.progress = ProgressMode::kQuiet;
+    std::ostringstream out_text, err_text;
+    return run_suite(o, synthetic(), out_text, err_text);
+  }
+  fs::path dir_;
+};
+
+/// trials.jsonl lines without the wall-time fields.
+std::vector<std::string> stable_lines(const fs::path& dir) {
+  std::vector<std::string> lines;
+  for (const json& r : read_records(dir / "trials.jsonl")) {
+    lines.push_back(without_wall_time(r).dump());
+  }
+  return lines;
+}
+
+TEST_F(Batch, SameRecordsWithOneTwoThreadsAndTwoMergedShards) {
+  const fs::path suite = write_suite(kSuite);
+  run(suite, dir_ / "j1", 1);
+  run(suite, dir_ / "j2", 2);
+  run(suite, dir_ / "s0", 2, {"", {}, "", 0, 2});
+  run(suite, dir_ / "s1", 1, {"", {}, "", 1, 2});
+  // A duplicate shard is dropped by the merge.
+  std::ostringstream out, err;
+  merge_results({dir_ / "s0", dir_ / "s1", dir_ / "s1"}, dir_ / "merged", out, err);
+  const auto j1 = stable_lines(dir_ / "j1");
+  ASSERT_EQ(j1.size(), 30u);
+  EXPECT_EQ(j1, stable_lines(dir_ / "j2"));
+  EXPECT_EQ(j1, stable_lines(dir_ / "merged"));
+  EXPECT_NE(err.str().find("dropped"), std::string::npos);
+  EXPECT_LT(stable_lines(dir_ / "s0").size(), 30u);
+  // The study is not trivial: some trials succeed and some tip over.
+  const json summary = json::parse(std::ifstream(dir_ / "j1" / "summary.json"));
+  const size_t successes = summary["overall"]["successes"];
+  EXPECT_GT(successes, 0u);
+  EXPECT_LT(successes, 30u);
+  // Every output file is there.
+  for (const char* f :
+       {"trials.jsonl", "trials.csv", "summary.json", "summary.md", "suite.yaml", "run.json"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "merged" / f)) << f;
+  }
+  // Success rate against the swept step height is binned.
+  bool found = false;
+  for (const json& s : summary["scenarios"]) {
+    for (const json& p : s["parameters"]) {
+      if (s["scenario"] == "step" && p["parameter"] == "terrain.height_m") {
+        found = true;
+        EXPECT_EQ(p["bins"].size(), 3u);
+      }
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST_F(Batch, MergeRefusesShardsOfDifferentSuites) {
+  const fs::path a = write_suite(kSuite, "a.yaml");
+  std::string other = kSuite;
+  other.replace(other.find("seed: 2024"), 10, "seed: 2025");
+  const fs::path b = write_suite(other, "b.yaml");
+  run(a, dir_ / "a", 2, {"step", {}, "", 0, 1});
+  run(b, dir_ / "b", 2, {"step", {}, "", 0, 1});
+  std::ostringstream out, err;
+  EXPECT_THROW(merge_results({dir_ / "a", dir_ / "b"}, dir_ / "m", out, err), core::InputError);
+}
+
+TEST_F(Batch, OneTrialReRunsAloneWithTheSameRecord) {
+  const fs::path suite = write_suite(kSuite);
+  run(suite, dir_ / "all", 2);
+  run(suite, dir_ / "one", 1, {"", {}, "random#7", 0, 1});
+  const auto all = read_records(dir_ / "all" / "trials.jsonl");
+  const auto one = read_records(dir_ / "one" / "trials.jsonl");
+  ASSERT_EQ(one.size(), 1u);
+  json expected;
+  for (const json& r : all) {
+    if (r["trial_id"] == "random#7") expected = r;
+  }
+  EXPECT_EQ(without_wall_time(expected), without_wall_time(one[0]));
+}
+
+TEST_F(Batch, TrialsThatThrowDivergeOrOverrunAreErrorsAndTheRestCompletes) {
+  const fs::path suite = write_suite(R"(kind: suite
+name: faults
+seed: 1
+limits: {wall_time_s: 0.3}
+success: {goal: {x_min_m: 2.0}, time_limit_s: 8}
+command: {v_mps: 0.5}
+scenarios:
+  - {name: ok, terrain: {height_m: 0.1}, trials: 4}
+  - {name: throws, terrain: {behaviour: throw}, trials: 2}
+  - {name: nan, terrain: {behaviour: nan}, trials: 1}
+  - {name: diverges, terrain: {behaviour: diverge}, trials: 1}
+  - {name: hangs, terrain: {behaviour: hang}, trials: 1}
+  - {name: starts_in_goal, terrain: {height_m: 0.1}, start: {x_m: 3.0}, trials: 1}
+)");
+  run(suite, dir_ / "out", 2);
+  std::map<std::string, std::vector<json>> by;
+  for (const json& r : read_records(dir_ / "out" / "trials.jsonl")) by[r["scenario"]].push_back(r);
+  ASSERT_EQ(by["ok"].size(), 4u);
+  for (const json& r : by["ok"]) EXPECT_EQ(r["outcome"], "success") << r.dump();
+  for (const json& r : by["throws"]) {
+    EXPECT_EQ(r["outcome"], "error");
+    EXPECT_NE(r["message"].get<std::string>().find("synthetic failure"), std::string::npos);
+  }
+  EXPECT_EQ(by["nan"][0]["outcome"], "error");
+  EXPECT_NE(by["nan"][0]["message"].get<std::string>().find("non-finite"), std::string::npos);
+  EXPECT_EQ(by["diverges"][0]["outcome"], "error");
+  EXPECT_NE(by["diverges"][0]["message"].get<std::string>().find("diverged"), std::string::npos);
+  EXPECT_EQ(by["hangs"][0]["outcome"], "error");
+  EXPECT_NE(by["hangs"][0]["message"].get<std::string>().find("wall-clock limit"),
+            std::string::npos);
+  EXPECT_EQ(by["starts_in_goal"][0]["outcome"], "error");
+  EXPECT_EQ(by["starts_in_goal"][0]["flags"][0], "started_in_goal");
+  // Never NaN in the files.
+  std::stringstream text;
+  text << std::ifstream(dir_ / "out" / "trials.jsonl").rdbuf();
+  EXPECT_EQ(text.str().find("NaN"), std::string::npos);
+  EXPECT_EQ(text.str().find("nan,"), std::string::npos);
+  const json summary = json::parse(std::ifstream(dir_ / "out" / "summary.json"));
+  EXPECT_EQ(summary["overall"]["errors"], 6);
+  EXPECT_EQ(summary["overall"]["successes"], 4);
+}
+
+TEST_F(Batch, IsolatedWorkersRecordASegfaultAsErrorWithItsSignal) {
+  const fs::path suite = write_suite(R"(kind: suite
+name: crash
+seed: 3
+success: {goal: {x_min_m: 2.0}, time_limit_s: 8}
+command: {v_mps: 0.5}
+scenarios:
+  - {name: ok, terrain: {height_m: 0.1}, trials: 3}
+  - {name: segv, terrain: {behaviour: segv}, trials: 1}
+)");
+  run(suite, dir_ / "iso", 2, {}, true, false, RecordMode::kFailures);
+  run(suite, dir_ / "ref", 2, {"ok", {}, "", 0, 1});
+  std::map<std::string, std::vector<json>> by;
+  for (const json& r : read_records(dir_ / "iso" / "trials.jsonl")) by[r["scenario"]].push_back(r);
+  ASSERT_EQ(by["segv"].size(), 1u);
+  EXPECT_EQ(by["segv"][0]["outcome"], "error");
+  EXPECT_NE(by["segv"][0]["message"].get<std::string>().find("signal 11"), std::string::npos)
+      << by["segv"][0].dump();
+  // Trials that did not crash give the same records as in-process ones.
+  std::vector<std::string> iso_ok;
+  for (const json& r : by["ok"]) iso_ok.push_back(without_wall_time(r).dump());
+  EXPECT_EQ(iso_ok, stable_lines(dir_ / "ref"));
+}
+
+TEST_F(Batch, TrajectoriesAreRecordedAt20Hz) {
+  const fs::path suite = write_suite(kSuite);
+  run(suite, dir_ / "rec", 2, {"step", 1, "", 0, 1}, false, false, RecordMode::kAll);
+  std::ifstream in(dir_ / "rec" / "trajectories" / "step__0.csv");
+  ASSERT_TRUE(in);
+  std::string header, first, second;
+  std::getline(in, header);
+  std::getline(in, first);
+  std::getline(in, second);
+  EXPECT_EQ(header.rfind("time_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,angle_LF_rad", 0), 0u);
+  EXPECT_EQ(second.rfind("0.05,", 0), 0u) << second;
+}
+
+// --- SIGKILL and SIGINT: the run happens in a child process (this test binary, re-executed
+// with a filter), so that the kill hits a real process with real worker threads.
+
+TEST(BatchChild, RunForSignalTests) {
+  const char* suite = std::getenv("CRAWLBENCH_CHILD_SUITE");
+  const char* out = std::getenv("CRAWLBENCH_CHILD_OUT");
+  if (!suite || !out) GTEST_SKIP() << "only run as the child of a signal test";
+  CLI::App app;
+  app::CommandResult result;
+  app::add_run_command(app, result, synthetic());
+  std::vector<std::string> args = {"crawlbench", "run", suite, "-o", out, "-j", "2", "-q"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  app.parse(static_cast<int>(argv.size()), argv.data());
+  std::_Exit(static_cast<int>(result.exit_code));
+}
+
+pid_t start_child(const fs::path& suite, const fs::path& out) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setenv("CRAWLBENCH_CHILD_SUITE", suite.c_str(), 1);
+    setenv("CRAWLBENCH_CHILD_OUT", out.c_str(), 1);
+    execl("/proc/self/exe", "batch_test", "--gtest_filter=BatchChild.RunForSignalTests",
+          static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  return pid;
+}
+
+size_t line_count(const fs::path& file) {
+  std::ifstream in(file);
+  size_t n = 0;
+  std::string line;
+  while (std::getline(in, line)) ++n;
+  return n;
+}
+
+bool wait_for_lines(const fs::path& file, size_t n, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < end) {
+    if (line_count(file) >= n) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+std::string slow_suite() {
+  std::string s = kSuite;
+  s.replace(s.find("physics: {dt_s: 0.01}"), 21, "physics: {dt_s: 0.01, sleep_ms: 40}");
+  return s;
+}
+
+TEST_F(Batch, SigkillMidwayThenResumeGivesTheSameRecords) {
+  const fs::path suite = write_suite(slow_suite());
+  const pid_t child = start_child(suite, dir_ / "killed");
+  ASSERT_GT(child, 0);
+  ASSERT_TRUE(wait_for_lines(dir_ / "killed" / "trials.jsonl", 8, 20.0));
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const size_t before = line_count(dir_ / "killed" / "trials.jsonl");
+  EXPECT_LT(before, 30u) << "the run finished before it was killed; the test proves nothing";
+  EXPECT_GE(before, 8u);
+  // Without --resume the folder is refused; with it the run completes.
+  EXPECT_THROW(run(suite, dir_ / "killed", 2), core::InputError);
+  const RunReport resumed = run(suite, dir_ / "killed", 2, {}, false, true);
+  EXPECT_GE(resumed.trials_skipped, before - 1);  // a line cut by the kill is redone
+  run(suite, dir_ / "whole", 2);
+  EXPECT_EQ(stable_lines(dir_ / "killed"), stable_lines(dir_ / "whole"));
+}
+
+TEST_F(Batch, SigintStopsCleanlyAndWritesTheSummary) {
+  const fs::path suite = write_suite(slow_suite());
+  const pid_t child = start_child(suite, dir_ / "int");
+  ASSERT_TRUE(wait_for_lines(dir_ / "int" / "trials.jsonl", 4, 20.0));
+  kill(child, SIGINT);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const auto records = read_records(dir_ / "int" / "trials.jsonl");
+  EXPECT_LT(records.size(), 30u);
+  const json summary = json::parse(std::ifstream(dir_ / "int" / "summary.json"));
+  EXPECT_EQ(summary["overall"]["trials"], records.size());
+  EXPECT_TRUE(fs::exists(dir_ / "int" / "summary.md"));
+}
+
+}  // namespace
+}  // namespace crawlbench::harness
