@@ -114,8 +114,9 @@ struct Reader {
   }
 
   /// Loads `terrains/NAME.yaml`, checks its distributions in its own file, returns its tree.
-  YAML::Node load_terrain(const core::ConfigNode& at, const std::string& name) {
-    const auto file = find_terrain(name, at.base_directory());
+  YAML::Node load_terrain(const core::ConfigNode& at, const std::string& name,
+                          const fs::path& base) {
+    const auto file = find_terrain(name, base);
     if (!file) {
       at.error("no terrain named '" + name + "' (looked for " + name +
                ".yaml in the --terrain-dir folders and the terrains/ folders above the suite)");
@@ -130,7 +131,7 @@ struct Reader {
   }
 
   /// One file: its own keys checked strictly, its includes merged beneath it.
-  YAML::Node load(const core::ConfigNode& root, const std::string& file_name) {
+  YAML::Node load(const core::ConfigNode& root, const fs::path& base) {
     if (root.has("kind")) {
       std::string kind;
       static const std::vector<std::string> kKinds = {"suite"};
@@ -146,7 +147,7 @@ struct Reader {
     }
     for (const std::string& inc : includes) {
       fs::path path = inc;
-      if (path.is_relative()) path = root.base_directory() / path;
+      if (path.is_relative()) path = base / path;
       const std::string key = fs::weakly_canonical(path).string();
       if (std::find(include_stack.begin(), include_stack.end(), key) != include_stack.end() ||
           include_stack.size() > kMaxIncludeDepth) {
@@ -156,7 +157,7 @@ struct Reader {
       auto document = core::ConfigDocument::load_file(path, sink);
       if (!document->parsed()) continue;
       include_stack.push_back(key);
-      const YAML::Node layer = load(document->root(), path.string());
+      const YAML::Node layer = load(document->root(), document->base_directory());
       include_stack.pop_back();
       document->check_unknown_keys();
       merged = merge_layers(merged, layer);
@@ -202,7 +203,7 @@ struct Reader {
       const core::ConfigNode terrain = s.child("terrain");
       if (terrain.is_scalar()) {
         const std::string terrain_name = terrain.yaml().Scalar();
-        scenario["terrain"] = load_terrain(terrain, terrain_name);
+        scenario["terrain"] = load_terrain(terrain, terrain_name, base);
         scenario["terrain_name"] = terrain_name;
       }
       if (!scenario_name.empty()) {
@@ -214,7 +215,6 @@ struct Reader {
       scenarios.push_back(scenario);
     }
     own["scenarios"] = scenarios;
-    (void)file_name;
     return merge_layers(merged, own);
   }
 
@@ -334,13 +334,13 @@ SuiteSpec finish_suite(Reader& reader, const YAML::Node& merged, const fs::path&
 }
 
 SuiteSpec read_from_document(core::ConfigDocument& document, const SuiteReadOptions& options,
-                             const fs::path& file) {
+                             const fs::path& file, const fs::path& base) {
   Reader reader;
   reader.options = options;
   reader.sink = document.shared_diagnostics();
   if (!document.parsed()) throw core::ConfigError(*reader.sink);
   reader.include_stack.push_back(fs::weakly_canonical(file).string());
-  const YAML::Node merged = reader.load(document.root(), file.string());
+  const YAML::Node merged = reader.load(document.root(), base);
   document.check_unknown_keys();
   if (!reader.sink->empty()) throw core::ConfigError(*reader.sink);
   return finish_suite(reader, merged, file, document.root().location());
@@ -363,16 +363,13 @@ StartPose read_start_pose(const core::ConfigNode& node) {
 
 SuiteSpec read_suite_file(const fs::path& file, const SuiteReadOptions& options) {
   auto document = core::ConfigDocument::load_file(file);
-  return read_from_document(*document, options, file);
+  return read_from_document(*document, options, file, document->base_directory());
 }
 
 SuiteSpec read_suite_string(const std::string& text, const std::string& name,
                             const fs::path& base_directory, const SuiteReadOptions& options) {
-  // Write nowhere: parse in memory, but resolve includes from base_directory.
   auto document = core::ConfigDocument::load_string(text, name);
-  SuiteReadOptions o = options;
-  o.terrain_dirs.insert(o.terrain_dirs.begin(), base_directory);
-  return read_from_document(*document, o, base_directory / name);
+  return read_from_document(*document, options, base_directory / name, base_directory);
 }
 
 std::string trial_id(const std::string& scenario, uint64_t index) {

@@ -198,5 +198,15 @@ scenarios: [{name: s, terrain: {type: flat}, trials: 1}]
   EXPECT_NE(s1.expanded_yaml.find("trial_document"), std::string::npos);
 }
 
+TEST_F(SuiteFiles, SuiteTextResolvesIncludesAndTerrainsFromItsBaseDirectory) {
+  write("suites/defaults.yaml", kDefaults);
+  write("terrains/flat.yaml", "type: flat\n");
+  const SuiteSpec s = read_suite_string(
+      "name: inline\ninclude: defaults.yaml\nscenarios: [{name: f, terrain: flat, trials: 2}]\n",
+      "inline.yaml", dir_ / "suites");
+  EXPECT_EQ(s.seed, 7u);
+  EXPECT_EQ(s.scenarios.at(0).document["terrain"]["type"].as<std::string>(), "flat");
+}
+
 }  // namespace
 }  // namespace crawlbench::harness
