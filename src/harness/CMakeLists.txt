@@ -1,5 +1,6 @@
 crawlbench_library(harness
-  SOURCES statistics.cpp distributions.cpp metrics.cpp trial.cpp suite.cpp
+  SOURCES aggregate.cpp distributions.cpp metrics.cpp progress.cpp records.cpp run.cpp
+          scheduler.cpp statistics.cpp suite.cpp trial.cpp
   DEPS crawlbench::core TBB::tbb nlohmann_json::nlohmann_json)
 
 # The physics trial: where every layer meets. Separate from the harness mechanics so that
