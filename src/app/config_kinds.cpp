@@ -1,24 +1,61 @@
 #include "app/config_kinds.hpp"
 
-#include "control/kanazawa_params.hpp"
+#include "control/controller_factory.hpp"
+#include "harness/simulation_runner.hpp"
+#include "harness/suite.hpp"
+#include "robot/robot_config.hpp"
+#include "robot/robot_model.hpp"
+#include "sensors/imu.hpp"
+#include "sensors/lidar_config.hpp"
+#include "sensors/map_source.hpp"
+#include "sim/physics_config.hpp"
+#include "terrain/terrain_spec.hpp"
 
 namespace crawlbench::app {
 namespace {
 
-void check_controller(const core::ConfigNode& root) {
-  static const std::vector<std::string> kTypes = {"kanazawa2025"};
-  std::string type;
-  if (!root.require("type")) return;
-  root.read_choice("type", type, kTypes);
-  if (type == "kanazawa2025") control::read_kanazawa_params(root);
+template <typename Reader>
+std::function<void(const core::ConfigNode&)> reading(Reader reader) {
+  return [reader](const core::ConfigNode& root) {
+    root.allow("kind");
+    reader(root);
+  };
+}
+
+// A suite: includes merged, terrains resolved, then the first trial of every scenario read as
+// the physics runner would read it, so a bad terrain or controller block is found now.
+void check_suite_file(const std::filesystem::path& file) {
+  const harness::SuiteSpec suite = harness::read_suite_file(file);
+  for (const harness::TrialRef& ref : harness::expand_trials(suite, {})) {
+    if (ref.index != 0) continue;
+    harness::check_trial_setup(harness::make_trial(suite, ref));
+  }
 }
 
 }  // namespace
 
 const std::vector<ConfigKind>& config_kinds() {
   static const std::vector<ConfigKind> kinds = {
+      {"suite", "scenarios, trials, randomised parameters, success criteria and gate rules",
+       "configs/suites/default.yaml", [](const core::ConfigNode& root) { root.accept_any(); },
+       check_suite_file},
+      {"terrain", "one terrain spec (type: flat, step, stairs, rubble, ...)",
+       "terrains/step_0.20.yaml", reading(terrain::read_terrain_spec), nullptr},
+      {"robot", "robot.yaml: belts, flipper joints, sensor links, kinematics, joint PD",
+       "assets/crawler/robot.yaml", reading(robot::read_robot_config),
+       [](const std::filesystem::path& file) { robot::load_robot(file); }},
       {"controller", "a flipper controller and its parameters",
-       "configs/controllers/kanazawa2025.yaml", check_controller},
+       "configs/controllers/kanazawa2025.yaml", reading(control::read_controller_config),
+       nullptr},
+      {"lidar", "a LiDAR: preset, channels, range, noise, dropout",
+       "configs/sensors/os0-64.yaml", reading(sensors::read_lidar_config), nullptr},
+      {"imu", "an IMU: noise and bias", "configs/sensors/imu.yaml",
+       reading(sensors::read_imu_config), nullptr},
+      {"map_source", "where the controller's map comes from: oracle, lidar, lidar_accumulated",
+       "configs/sensors/lidar_accumulated.yaml", reading(sensors::read_map_source_config),
+       nullptr},
+      {"physics", "the Bullet world: time step, solver, friction, divergence limits",
+       "configs/physics/default.yaml", reading(sim::read_physics_config), nullptr},
   };
   return kinds;
 }

@@ -5,6 +5,8 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/merge_command.hpp"
+#include "app/run_command.hpp"
 #include "core/config_reader.hpp"
 
 namespace {
@@ -31,6 +33,8 @@ int main(int argc, char** argv) {
   crawlbench::app::add_version_command(app, result);
   crawlbench::app::add_list_command(app, result);
   crawlbench::app::add_validate_command(app, result);
+  crawlbench::app::add_run_command(app, result);
+  crawlbench::app::add_merge_command(app, result);
 
   try {
     app.parse(argc, argv);

@@ -1,10 +1,16 @@
 #include "app/registry.hpp"
 
+#include "control/controller_factory.hpp"
+#include "sensors/catalog.hpp"
+#include "terrain/terrain_spec.hpp"
+
 namespace crawlbench::app {
 
 core::Catalog full_catalog() {
   core::Catalog catalog;
-  // Each layer appends its own catalog here as it is built (terrain, sensors, control, ...).
+  for (const core::Catalog& layer : {terrain::catalog(), sensors::catalog(), control::catalog()}) {
+    catalog.insert(catalog.end(), layer.begin(), layer.end());
+  }
   return catalog;
 }
 

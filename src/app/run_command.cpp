@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "harness/run.hpp"
+#include "harness/simulation_runner.hpp"
 
 namespace crawlbench::app {
 namespace {
@@ -20,13 +21,7 @@ extern "C" void on_sigint(int) {
 
 }  // namespace
 
-harness::RunnerFactory default_runner_factory() {
-  return [](const harness::SuiteSpec& suite) -> std::unique_ptr<harness::TrialRunner> {
-    throw core::InputError(
-        "this build of crawlbench has no physics trial runner linked in yet, so suite '" +
-        suite.name + "' cannot run (use --list to see its trials)");
-  };
-}
+harness::RunnerFactory default_runner_factory() { return harness::simulation_runner_factory(); }
 
 void add_run_command(CLI::App& app, CommandResult& result) {
   add_run_command(app, result, default_runner_factory());

@@ -8,8 +8,7 @@
 
 namespace crawlbench::app {
 
-/// The runner of real trials (sim + sensors + control). Until the physics trial is linked in,
-/// it refuses to run and says so; `--list` works regardless.
+/// The runner of real trials (sim + sensors + control): harness::SimulationRunner.
 harness::RunnerFactory default_runner_factory();
 
 void add_run_command(CLI::App& app, CommandResult& result);

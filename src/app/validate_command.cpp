@@ -26,6 +26,19 @@ bool validate_file(const std::string& path, const std::string& forced_kind) {
     }
     if (chosen) {
       chosen->check(root);
+      document->check_unknown_keys();
+      if (chosen->check_file && document->diagnostics().empty()) {
+        try {
+          chosen->check_file(path);
+        } catch (const core::ConfigError& e) {
+          for (const core::Diagnostic& d : e.diagnostics().kept()) document->diagnostics().add(d);
+        } catch (const core::InputError& e) {
+          core::Diagnostic d;
+          d.where.file = path;
+          d.message = e.what();
+          document->diagnostics().add(d);
+        }
+      }
     } else if (kind_name.empty()) {
       root.error(
           "cannot tell what kind of config this is: add a top-level 'kind:' key or pass "
@@ -38,7 +51,6 @@ bool validate_file(const std::string& path, const std::string& forced_kind) {
       }
       root.error_at("kind", message);
     }
-    document->check_unknown_keys();
   }
   if (document->diagnostics().empty()) {
     std::cout << path << ": ok\n";

@@ -322,6 +322,12 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
   return result_from_observer(observer, context.record_trajectory);
 }
 
+void check_trial_setup(const Trial& trial) {
+  auto document = core::ConfigDocument::load_string(trial.resolved_yaml, "trial " + trial.id);
+  read_setup(document->root());
+  document->finish();
+}
+
 RunnerFactory simulation_runner_factory() {
   return [](const SuiteSpec& suite) -> std::unique_ptr<TrialRunner> {
     return std::make_unique<SimulationRunner>(suite.file.parent_path());

@@ -45,6 +45,12 @@ class SimulationRunner final : public TrialRunner {
   mutable std::map<std::filesystem::path, std::shared_ptr<const robot::RobotModel>> models_;
 };
 
+/// Reads every block of a resolved trial as the runner would (terrain, robot choice, physics,
+/// controller, command, map source, sensors) and reports problems to the trial document's
+/// diagnostics; throws core::ConfigError listing all of them. `crawlbench validate` uses it
+/// to check a suite's pass-through blocks before anything runs.
+void check_trial_setup(const Trial& trial);
+
 /// The factory `crawlbench run` hands the scheduler.
 RunnerFactory simulation_runner_factory();
 
