@@ -1,0 +1,13 @@
+# Scattered small debris.
+kind: terrain
+description: "light rubble: 15% cover, small pieces"
+type: rubble
+density: 0.15
+size_min_m: 0.08
+size_max_m: 0.25
+height_min_m: 0.02
+height_max_m: 0.08
+tilt_max_deg: 15
+length_m: 4.0
+field_width_m: 3.0
+distance_m: 1.0
