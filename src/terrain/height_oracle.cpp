@@ -90,6 +90,8 @@ HeightOracle::HeightOracle(const TerrainMesh& mesh, double cell_m) {
   inv_cell_ = 1.0 / cell_m;
   min_x_ = lo_x - 1e-9;
   min_y_ = lo_y - 1e-9;
+  max_x_ = hi_x;
+  max_y_ = hi_y;
   nx_ = std::max(1, static_cast<int>(std::ceil((hi_x + 1e-9 - min_x_) * inv_cell_)));
   ny_ = std::max(1, static_cast<int>(std::ceil((hi_y + 1e-9 - min_y_) * inv_cell_)));
 

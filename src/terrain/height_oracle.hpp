@@ -25,8 +25,8 @@ class HeightOracle {
   /// The x-y bounds of the surface in W: [min_x, max_x] x [min_y, max_y].
   double min_x() const { return min_x_; }
   double min_y() const { return min_y_; }
-  double max_x() const { return min_x_ + nx_ * cell_m_; }
-  double max_y() const { return min_y_ + ny_ * cell_m_; }
+  double max_x() const { return max_x_; }
+  double max_y() const { return max_y_; }
   double cell_m() const { return cell_m_; }
 
  private:
@@ -44,6 +44,8 @@ class HeightOracle {
   std::vector<uint32_t> bucket_facets_;
   double min_x_ = 0.0;
   double min_y_ = 0.0;
+  double max_x_ = 0.0;
+  double max_y_ = 0.0;
   double cell_m_ = 1.0;
   double inv_cell_ = 1.0;
   int nx_ = 0;
