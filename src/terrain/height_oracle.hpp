@@ -13,7 +13,8 @@ namespace crawlbench::terrain {
 /// Built once from a TerrainMesh (it keeps its own copy of what it needs; the mesh may go away).
 /// Triangles are sorted into a uniform x-y grid of buckets; a query visits one bucket and
 /// tests each triangle there (point in the triangle's x-y projection, then its plane's z).
-/// Vertical triangles (no x-y area) never give a height. Thread-safe for concurrent queries.
+/// Vertical triangles (no x-y area) never give a height. Loose pieces are not included (they
+/// move). Thread-safe for concurrent queries.
 class HeightOracle {
  public:
   /// `cell_m` is the bucket size in metres; 0 picks one from the mesh's triangle density.

@@ -22,9 +22,10 @@ void export_mesh(const TerrainMesh& mesh, const fs::path& file) {
   const char* format = extension == ".obj"   ? "obj"
                        : extension == ".stl" ? "stlb"
                        : extension == ".ply" ? "plyb"
+                       : extension == ".dae" ? "collada"
                                              : nullptr;
   if (!format) {
-    throw core::FileError("cannot export '" + file.string() + "': use .obj, .stl or .ply");
+    throw core::FileError("cannot export '" + file.string() + "': use .obj, .stl, .ply or .dae");
   }
   TerrainMesh all = mesh;
   for (const LoosePiece& loose : mesh.loose_pieces) {

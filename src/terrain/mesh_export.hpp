@@ -9,7 +9,8 @@
 namespace crawlbench::terrain {
 
 /// Writes the static mesh and the loose pieces (at their start poses) to `file`; the format
-/// follows the extension: .obj, .stl (binary) or .ply (binary). Throws core::FileError.
+/// follows the extension: .obj, .stl (binary), .ply (binary) or .dae (Collada). Throws
+/// core::FileError.
 void export_mesh(const TerrainMesh& mesh, const std::filesystem::path& file);
 
 /// The height range a PNG written by write_height_png spans.

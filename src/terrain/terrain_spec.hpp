@@ -146,7 +146,8 @@ struct RandomHeightfieldSpec {
   double width_m = 4.0;          ///< course width, m, > 0
 };
 
-/// A mesh file (OBJ/STL/PLY/DAE, anything assimp reads) placed in the course.
+/// A mesh file (OBJ/STL/PLY/DAE, anything assimp reads) placed in the course. Coordinates are
+/// taken as the file has them (z up; a DAE's up_axis is ignored): rotate a y-up file with pose.
 struct MeshSpec {
   std::string file;         ///< path (relative paths are resolved against the spec's folder)
   double unit_scale = 1.0;  ///< key unit: m (1), cm (0.01) or mm (0.001)

@@ -35,7 +35,7 @@ class MeshExport : public ::testing::Test {
 TEST_F(MeshExport, ObjStlPlyReadBackTheSameSurface) {
   const TerrainMesh mesh = oblique_step();
   HeightOracle original(mesh);
-  for (const char* name : {"step.obj", "step.stl", "step.ply"}) {
+  for (const char* name : {"step.obj", "step.stl", "step.ply", "step.dae"}) {
     SCOPED_TRACE(name);
     export_mesh(mesh, dir_ / name);
     MeshSpec spec;
