@@ -203,6 +203,8 @@ Piece make_rubble_piece(const RubbleSpec& spec, core::Rng& rng) {
   std::vector<uint8_t> covered(static_cast<size_t>(cells_x) * cells_y, 0);
   size_t covered_count = 0;
   const size_t target = static_cast<size_t>(std::ceil(spec.density * covered.size()));
+  const size_t static_target =
+      static_cast<size_t>(std::ceil(spec.density * (1.0 - spec.loose_fraction) * covered.size()));
 
   std::vector<Convex> placed;
   int attempts = 0;
@@ -217,6 +219,8 @@ Piece make_rubble_piece(const RubbleSpec& spec, core::Rng& rng) {
       throw core::InputError(message);
     }
     ++attempts;
+    // Static pieces first, loose ones after, so no static piece ever rests on a loose one.
+    const bool loose_phase = covered_count >= static_target;
     std::string kind;
     const TerrainMesh shape = random_shape(spec, rng, kind);
     const double yaw = rng.uniform(0.0, 2 * core::kPi);
@@ -269,7 +273,7 @@ Piece make_rubble_piece(const RubbleSpec& spec, core::Rng& rng) {
     }
     // Static pieces join the mesh; loose ones keep their own frame for the simulation.
     const Vec3 position = offset + Vec3(0, 0, lift);
-    if (spec.loose_fraction > 0 && rng.bernoulli(spec.loose_fraction)) {
+    if (loose_phase) {
       LoosePiece loose;
       loose.vertices_P = shape.vertices_W;
       loose.triangles = shape.triangles;

@@ -70,20 +70,22 @@ struct StairsSpec {
 /// Debris of a disaster site: boxes, slabs, prisms and pipes with random sizes, yaw and tilt,
 /// each dropped straight down until it rests on the ground or on earlier pieces.
 struct RubbleSpec {
-  double distance_m = 1.0;      ///< start to the rubble field, m, >= 0
-  double length_m = 4.0;        ///< field length along x, m, > 0
-  double field_width_m = 3.0;   ///< field width across y, m, in (0, width]
-  double density = 0.3;         ///< fraction of the field area covered seen from above, (0, 0.9]
-  double size_min_m = 0.10;     ///< smallest footprint edge, m, > 0
-  double size_max_m = 0.40;     ///< largest footprint edge, m, >= size_min
-  double height_min_m = 0.03;   ///< smallest thickness (pipe diameter), m, > 0
-  double height_max_m = 0.15;   ///< largest thickness, m, >= height_min
-  double tilt_max_rad = 0.35;   ///< key tilt_max_deg, largest roll/pitch of a piece, [0, 60] deg
-  double box_weight = 1.0;      ///< relative frequency of boxes, >= 0
-  double slab_weight = 1.0;     ///< of slabs (thin and wide), >= 0
-  double prism_weight = 1.0;    ///< of triangular prisms, >= 0 (the weights must not all be 0)
-  double pipe_weight = 1.0;     ///< of pipes (12-sided cylinders lying down), >= 0
-  double loose_fraction = 0.0;  ///< share of pieces that are loose (movable), in [0, 1]
+  double distance_m = 1.0;     ///< start to the rubble field, m, >= 0
+  double length_m = 4.0;       ///< field length along x, m, > 0
+  double field_width_m = 3.0;  ///< field width across y, m, in (0, width]
+  double density = 0.3;        ///< fraction of the field area covered seen from above, (0, 0.9]
+  double size_min_m = 0.10;    ///< smallest footprint edge, m, > 0
+  double size_max_m = 0.40;    ///< largest footprint edge, m, >= size_min
+  double height_min_m = 0.03;  ///< smallest thickness (pipe diameter), m, > 0
+  double height_max_m = 0.15;  ///< largest thickness, m, >= height_min
+  double tilt_max_rad = 0.35;  ///< key tilt_max_deg, largest roll/pitch of a piece, [0, 60] deg
+  double box_weight = 1.0;     ///< relative frequency of boxes, >= 0
+  double slab_weight = 1.0;    ///< of slabs (thin and wide), >= 0
+  double prism_weight = 1.0;   ///< of triangular prisms, >= 0 (the weights must not all be 0)
+  double pipe_weight = 1.0;    ///< of pipes (12-sided cylinders lying down), >= 0
+  /// share of the covered area made of loose (movable) pieces, in [0, 1]; they are dropped
+  /// after the static ones, so a static piece never rests on a loose one
+  double loose_fraction = 0.0;
   double material_density_kg_m3 = 700.0;  ///< mass density of loose pieces, kg/m^3, > 0
   int max_pieces = 5000;                  ///< safety cap on the number of pieces, >= 1
   double width_m = 4.0;                   ///< course width, m, > 0
@@ -158,6 +160,8 @@ struct MeshSpec {
 };
 
 /// A grid of heights (a digital elevation model): a 16-bit (or 8-bit) grey PNG or a CSV file.
+/// Sample (column c, row r) lies at x = distance + c * cell, rows centred on y = 0 with row 0
+/// (the top of the image, the first CSV row) at +y; the grid's triangles join the samples.
 struct HeightmapSpec {
   std::string file;      ///< .png or .csv (rows of numbers); relative to the spec's folder
   double cell_m = 0.05;  ///< grid spacing, m, > 0

@@ -49,7 +49,8 @@ inline double ray_cast_down(const TerrainMesh& mesh, double x, double y) {
   return std::isinf(best_t) ? -std::numeric_limits<double>::infinity() : origin.z() - best_t;
 }
 
-// Compares the oracle with the ray cast at `n` random points over the mesh's x-y bounds.
+// Compares the oracle with the ray cast at `n` random points: half over the course, half over
+// the mesh's whole x-y bounds.
 // Returns the largest difference (metres); points where both find no surface agree.
 inline double oracle_vs_ray_cast(const TerrainMesh& mesh, int n, uint64_t seed,
                                  int* mismatches = nullptr) {
@@ -58,8 +59,12 @@ inline double oracle_vs_ray_cast(const TerrainMesh& mesh, int n, uint64_t seed,
   double worst = 0.0;
   int bad = 0;
   for (int k = 0; k < n; ++k) {
-    const double x = rng.uniform(oracle.min_x(), oracle.max_x());
-    const double y = rng.uniform(oracle.min_y(), oracle.max_y());
+    // Half the points on the course itself, half anywhere over the mesh.
+    const bool course = k % 2 == 0 && mesh.course_length_m > 0;
+    const double x = course ? rng.uniform(-0.5, mesh.course_length_m + 0.5)
+                            : rng.uniform(oracle.min_x(), oracle.max_x());
+    const double y = course ? rng.uniform(-mesh.course_half_width_m, mesh.course_half_width_m)
+                            : rng.uniform(oracle.min_y(), oracle.max_y());
     const double h = oracle.height_at(x, y);
     const double r = ray_cast_down(mesh, x, y);
     if (std::isinf(h) && std::isinf(r)) continue;
