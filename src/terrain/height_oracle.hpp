@@ -13,7 +13,8 @@ namespace crawlbench::terrain {
 /// Built once from a TerrainMesh (it keeps its own copy of what it needs; the mesh may go away).
 /// Triangles are sorted into a uniform x-y grid of buckets; a query visits one bucket and
 /// tests each triangle there (point in the triangle's x-y projection, then its plane's z).
-/// Vertical triangles (no x-y area) never give a height. Thread-safe for concurrent queries.
+/// Vertical triangles (no x-y area) never give a height. Loose pieces are not included (they
+/// move). Thread-safe for concurrent queries.
 class HeightOracle {
  public:
   /// `cell_m` is the bucket size in metres; 0 picks one from the mesh's triangle density.
@@ -25,8 +26,8 @@ class HeightOracle {
   /// The x-y bounds of the surface in W: [min_x, max_x] x [min_y, max_y].
   double min_x() const { return min_x_; }
   double min_y() const { return min_y_; }
-  double max_x() const { return min_x_ + nx_ * cell_m_; }
-  double max_y() const { return min_y_ + ny_ * cell_m_; }
+  double max_x() const { return max_x_; }
+  double max_y() const { return max_y_; }
   double cell_m() const { return cell_m_; }
 
  private:
@@ -44,6 +45,8 @@ class HeightOracle {
   std::vector<uint32_t> bucket_facets_;
   double min_x_ = 0.0;
   double min_y_ = 0.0;
+  double max_x_ = 0.0;
+  double max_y_ = 0.0;
   double cell_m_ = 1.0;
   double inv_cell_ = 1.0;
   int nx_ = 0;
