@@ -18,6 +18,9 @@ belts:
 
 tread_m: 0.34               # distance between left and right belt centre lines, > 0
 belt_speed_limit_mps: 1.0   # |belt speed| cap, > 0
+# Belt speeds follow a new command at most this fast, m/s^2, > 0 (a drive motor's acceleration;
+# 2 m/s^2 needs 94 N of the ~370 N the belts can pull, so starts do not spin the belts).
+belt_acceleration_limit_mps2: 2.0
 
 # Flipper joints in the order LF, LB, RF, RB. Positive angles raise the tip.
 flipper_joints: [lf_joint, lb_joint, rf_joint, rb_joint]

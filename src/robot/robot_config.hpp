@@ -52,6 +52,8 @@ struct RobotConfig {
   std::vector<BeltConfig> belts;      ///< at least one
   double tread_m = 0.34;              ///< left/right belt centre-line distance, m, > 0
   double belt_speed_limit_mps = 1.0;  ///< |belt speed| cap, m/s, > 0
+  /// Belt speeds follow commands at most this fast (the drive motors' acceleration), m/s^2, > 0.
+  double belt_acceleration_limit_mps2 = 2.0;
   /// Flipper joints LF, LB, RF, RB (positive angle raises the tip).
   std::array<std::string, 4> flipper_joints = {"lf_joint", "lb_joint", "rf_joint", "rb_joint"};
   /// Symmetric flipper joint limit overriding the URDF's, rad; 0 = use the URDF limits.

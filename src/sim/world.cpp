@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "core/error.hpp"
 
@@ -143,10 +144,15 @@ struct World::Impl {
   std::unique_ptr<btBvhTriangleMeshShape> terrain_shape;
   std::unique_ptr<btRigidBody> terrain_body;
   double terrain_min_z = 0;
+  // Per terrain triangle: unit normal and, per edge (v0v1, v1v2, v2v0), whether a contact there
+  // must take the face normal (the edge is flat or concave between its two triangles).
+  std::vector<btVector3> triangle_normal;
+  std::vector<std::array<bool, 3>> smooth_edge;
   std::vector<std::unique_ptr<btRigidBody>> loose_bodies;
   std::vector<core::Pose> loose_X_BodyP;  // piece frame P in its Bullet body frame
 
-  std::array<double, 2> belt_speed = {0, 0};
+  std::array<double, 2> belt_speed = {0, 0};          // actual, m/s
+  std::array<double, 2> belt_speed_command = {0, 0};  // commanded, m/s
   double time = 0;
   int64_t steps = 0;
   int pd_period_steps = 1;
@@ -169,6 +175,8 @@ struct World::Impl {
   void build_robot(const core::Pose& X_WR, const std::array<double, 4>& q0);
   void build_terrain(const terrain::TerrainMesh& terrain);
   void prepare_contacts();
+  void build_edge_info();
+  void fix_internal_edge(btManifoldPoint& cp, bool terrain_is_a) const;
   void collect_contacts();
   void check_divergence();
   void apply_joint_control();
@@ -221,6 +229,7 @@ void World::Impl::build_terrain(const terrain::TerrainMesh& terrain) {
   terrain_array = std::make_unique<btTriangleIndexVertexArray>(
       static_cast<int>(terrain.triangles.size()), terrain_indices.data(), 3 * sizeof(int),
       static_cast<int>(n_vertices), terrain_vertices.data(), 3 * sizeof(btScalar));
+  build_edge_info();
   terrain_shape = std::make_unique<btBvhTriangleMeshShape>(terrain_array.get(), true);
   terrain_shape->setMargin(0.0);
   btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, terrain_shape.get());
@@ -449,6 +458,99 @@ void World::Impl::build_robot(const core::Pose& X_WR, const std::array<double, 4
   }
 }
 
+void World::Impl::build_edge_info() {
+  // Weld vertices by position (generators may duplicate them per face) and find each edge's
+  // neighbour triangle.
+  const size_t n_tri = terrain_indices.size() / 3;
+  auto vertex = [&](int i) {
+    return btVector3(terrain_vertices[3 * i], terrain_vertices[3 * i + 1],
+                     terrain_vertices[3 * i + 2]);
+  };
+  std::map<std::array<int64_t, 3>, int> weld;
+  std::vector<int> id(terrain_vertices.size() / 3);
+  for (size_t i = 0; i < id.size(); ++i) {
+    const btVector3 v = vertex(static_cast<int>(i));
+    const std::array<int64_t, 3> key = {std::llround(v.x() * 1e6), std::llround(v.y() * 1e6),
+                                        std::llround(v.z() * 1e6)};
+    id[i] = weld.emplace(key, static_cast<int>(weld.size())).first->second;
+  }
+  triangle_normal.resize(n_tri);
+  smooth_edge.assign(n_tri, {false, false, false});
+  std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> edges;  // -> (triangle, edge)
+  for (size_t t = 0; t < n_tri; ++t) {
+    const int* tri = &terrain_indices[3 * t];
+    btVector3 n = (vertex(tri[1]) - vertex(tri[0])).cross(vertex(tri[2]) - vertex(tri[0]));
+    triangle_normal[t] = n.length2() > 0 ? n.normalized() : btVector3(0, 0, 1);
+    for (int e = 0; e < 3; ++e) {
+      int a = id[tri[e]], b = id[tri[(e + 1) % 3]];
+      edges[{std::min(a, b), std::max(a, b)}].emplace_back(static_cast<int>(t), e);
+    }
+  }
+  const double kFlatCos = std::cos(core::deg_to_rad(1.0));
+  for (const auto& [key, users] : edges) {
+    if (users.size() != 2) continue;  // a border or non-manifold edge: leave it alone
+    for (int k = 0; k < 2; ++k) {
+      const auto [t, e] = users[k];
+      const auto [u, f] = users[1 - k];
+      const btVector3& n_t = triangle_normal[t];
+      const btVector3& n_u = triangle_normal[u];
+      bool smooth = n_t.dot(n_u) > kFlatCos;
+      if (!smooth) {
+        // Concave when the neighbour's far vertex lies above this triangle's plane.
+        const int* tu = &terrain_indices[3 * u];
+        const btVector3 far = vertex(tu[(f + 2) % 3]);
+        smooth = (far - vertex(terrain_indices[3 * t])).dot(n_t) > 1e-9;
+      }
+      smooth_edge[t][e] = smooth;
+    }
+  }
+}
+
+void World::Impl::fix_internal_edge(btManifoldPoint& cp, bool terrain_is_a) const {
+  // A convex shape sliding over a triangle mesh gets normals from triangle edges it touches
+  // even where the surface is flat (the "internal edge" problem): a track crossing the seam of
+  // two coplanar triangles is kicked sideways or backwards. Near a flat or concave edge the
+  // only physical normal is the face normal, so set it and re-measure the penetration along it.
+  const int t = terrain_is_a ? cp.m_index0 : cp.m_index1;
+  if (t < 0 || t >= static_cast<int>(triangle_normal.size())) return;
+  const int* tri = &terrain_indices[3 * t];
+  const btVector3 p_terrain = terrain_is_a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB();
+  const btVector3& n_face = triangle_normal[t];
+  if (std::abs(n_face.dot(cp.m_normalWorldOnB)) > 0.9999) return;
+  constexpr double kEdgeDistance = 0.01;
+  bool near_smooth = false;
+  for (int e = 0; e < 3 && !near_smooth; ++e) {
+    if (!smooth_edge[t][e]) continue;
+    const int a = tri[e], b = tri[(e + 1) % 3];
+    const btVector3 va(terrain_vertices[3 * a], terrain_vertices[3 * a + 1],
+                       terrain_vertices[3 * a + 2]);
+    const btVector3 vb(terrain_vertices[3 * b], terrain_vertices[3 * b + 1],
+                       terrain_vertices[3 * b + 2]);
+    const btVector3 ab = vb - va;
+    const double s = std::clamp((p_terrain - va).dot(ab) / ab.length2(), 0.0, 1.0);
+    near_smooth = (p_terrain - (va + s * ab)).length() < kEdgeDistance;
+  }
+  if (!near_smooth) return;
+  // normalWorldOnB points from B to A.
+  const btVector3 n_new = n_face.dot(cp.m_normalWorldOnB) >= 0 ? n_face : -n_face;
+  const btVector3 v0(terrain_vertices[3 * tri[0]], terrain_vertices[3 * tri[0] + 1],
+                     terrain_vertices[3 * tri[0] + 2]);
+  cp.m_normalWorldOnB = n_new;
+  if (terrain_is_a) {
+    const btVector3 p_b = cp.getPositionWorldOnB();  // on the other body
+    const double d = (v0 - p_b).dot(n_new);
+    cp.m_positionWorldOnA = p_b + n_new * d;
+    cp.m_localPointA = cp.m_positionWorldOnA;  // the terrain's frame is the identity
+    cp.m_distance1 = d;
+  } else {
+    const btVector3 p_a = cp.getPositionWorldOnA();
+    const double d = (p_a - v0).dot(n_new);
+    cp.m_positionWorldOnB = p_a - n_new * d;
+    cp.m_localPointB = cp.m_positionWorldOnB;
+    cp.m_distance1 = d;
+  }
+}
+
 void World::Impl::prepare_contacts() {
   const int n = dispatcher->getNumManifolds();
   for (int m = 0; m < n; ++m) {
@@ -457,6 +559,13 @@ void World::Impl::prepare_contacts() {
     const btCollisionObject* o1 = manifold->getBody1();
     const bool robot0 = o0->getUserIndex2() == kTagRobot;
     const bool robot1 = o1->getUserIndex2() == kTagRobot;
+    const bool terrain0 = o0->getUserIndex2() == kTagTerrain;
+    const bool terrain1 = o1->getUserIndex2() == kTagTerrain;
+    if (terrain0 || terrain1) {
+      for (int p = 0; p < manifold->getNumContacts(); ++p) {
+        fix_internal_edge(manifold->getContactPoint(p), terrain0);
+      }
+    }
     if (robot0 == robot1) {
       // Terrain-debris (or robot-robot) contacts: ordinary friction.
       for (int p = 0; p < manifold->getNumContacts(); ++p) {
@@ -511,7 +620,14 @@ void World::Impl::prepare_contacts() {
       btVector3 d1;
       btVector3 d2;
       const double slip_speed = slip.length();
-      if (slip_speed > config.slip_threshold_mps) {
+      const bool had = (cp.m_contactPointFlags & BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED) != 0;
+      // The previous mode is remembered in the length of direction 2 (scaled while sliding);
+      // hysteresis keeps points near the threshold from chattering between the modes.
+      const bool was_sliding = had && config.cross_slip_friction_scale < 0.99 &&
+                               cp.m_lateralFrictionDir2.length2() < 0.98;
+      const bool sliding = slip_speed > config.slip_threshold_mps ||
+                           (was_sliding && slip_speed > 0.5 * config.slip_threshold_mps);
+      if (sliding) {
         // Sliding: resist along the slip with the full cone, and only a little across it, so
         // the box cone of two independent rows approximates Coulomb's round one (skid steer).
         d1 = slip / slip_speed;
@@ -520,10 +636,14 @@ void World::Impl::prepare_contacts() {
         d1 = t;
         d2 = n_out.cross(t);
       }
-      const bool had = (cp.m_contactPointFlags & BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED) != 0;
-      if (!had || cp.m_lateralFrictionDir1.dot(d1) < 0.95 ||
-          std::abs(cp.m_lateralFrictionDir2.length2() - d2.length2()) > 1e-9) {
-        // Warm-starting with impulses meant for other directions would kick the robot.
+      if (had) {
+        // Warm start: carry the friction impulse of the last step over to the new directions
+        // (a row with direction D and impulse L applies L * D).
+        const btVector3 impulse = cp.m_appliedImpulseLateral1 * cp.m_lateralFrictionDir1 +
+                                  cp.m_appliedImpulseLateral2 * cp.m_lateralFrictionDir2;
+        cp.m_appliedImpulseLateral1 = impulse.dot(d1) / d1.length2();
+        cp.m_appliedImpulseLateral2 = d2.length2() > 1e-12 ? impulse.dot(d2) / d2.length2() : 0;
+      } else {
         cp.m_appliedImpulseLateral1 = 0;
         cp.m_appliedImpulseLateral2 = 0;
       }
@@ -695,7 +815,8 @@ void World::set_velocity_command(double v_mps, double omega_radps) {
 
 void World::set_belt_speeds(double left_mps, double right_mps) {
   const double limit = impl_->model.config.belt_speed_limit_mps;
-  impl_->belt_speed = {std::clamp(left_mps, -limit, limit), std::clamp(right_mps, -limit, limit)};
+  impl_->belt_speed_command = {std::clamp(left_mps, -limit, limit),
+                               std::clamp(right_mps, -limit, limit)};
 }
 
 void World::set_flipper_targets(const std::array<double, 4>& angles_rad) {
@@ -712,6 +833,11 @@ void World::step() {
   Impl& w = *impl_;
   if (w.diverged) throw DivergenceError(w.divergence_reason);
   w.apply_joint_control();
+  const double max_change = w.model.config.belt_acceleration_limit_mps2 * w.config.dt_s;
+  for (int side = 0; side < 2; ++side) {
+    w.belt_speed[side] +=
+        std::clamp(w.belt_speed_command[side] - w.belt_speed[side], -max_change, max_change);
+  }
   w.world->stepSimulation(w.config.dt_s, 0, w.config.dt_s);
   ++w.steps;
   w.time = static_cast<double>(w.steps) * w.config.dt_s;

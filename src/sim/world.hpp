@@ -109,7 +109,8 @@ class World {
   std::vector<core::Pose> loose_piece_poses_W() const;
   /// Robot contacts of the last step.
   const std::vector<Contact>& contacts() const;
-  /// Current left and right belt speeds, m/s.
+  /// Current left and right belt speeds, m/s (they follow the command at the belt
+  /// acceleration limit of robot.yaml).
   std::array<double, 2> belt_speeds() const;
   /// Total mass of the robot, kg.
   double robot_mass_kg() const;

@@ -1,4 +1,5 @@
 crawlbench_test(world_test SOURCES world_test.cpp DEPS crawlbench::sim LABEL integration)
 
 crawlbench_test(climb_test SOURCES climb_test.cpp DEPS crawlbench::sim LABEL integration)
-crawlbench_test(climb_explore SOURCES climb_explore.cpp DEPS crawlbench::sim LABEL slow)
+crawlbench_test(determinism_test SOURCES determinism_test.cpp DEPS crawlbench::sim Threads::Threads LABEL integration)
+crawlbench_test(convergence_study_test SOURCES convergence_study_test.cpp DEPS crawlbench::sim LABEL slow)
