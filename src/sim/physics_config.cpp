@@ -16,6 +16,7 @@ PhysicsConfig read_physics_config(const core::ConfigNode& node) {
   node.read("collision_margin_m", c.collision_margin_m, Range::left_open(0.0, 0.05));
   node.read("slip_threshold_mps", c.slip_threshold_mps, Range::left_open(0.0, 1.0));
   node.read("cross_slip_friction_scale", c.cross_slip_friction_scale, Range::closed(0.0, 1.0));
+  node.read("belt_model", c.belt_model);
   node.read("loose_piece_friction", c.loose_piece_friction, Range::closed(0.0, 5.0));
   node.read("max_linear_speed_mps", c.max_linear_speed_mps, Range::positive());
   node.read("max_angular_speed_radps", c.max_angular_speed_radps, Range::positive());

@@ -7,10 +7,11 @@
 namespace crawlbench::sim {
 
 struct PhysicsConfig {
-  /// Physics time step, s, in (0, 0.02]. 1/500 s: the convergence study
-  /// (tests/sim/convergence_study_test.cpp, `slow`) found pose and progress agree with 1/1000 s
-  /// within 2 mm / 0.2 deg over the acceptance manoeuvres; see the issue note.
-  double dt_s = 1.0 / 500.0;
+  /// Physics time step, s, in (0, 0.02]. 1/1000 s, chosen by the convergence study
+  /// (tests/sim/convergence_study_test.cpp, label slow): at 1/1000 vs 1/2000 the flat-drive,
+  /// ramp and step-climb poses agree within 1 cm and 0.01 rad, climb times within 0.1 s, and
+  /// the spin-in-place yaw within 0.01 rad; at 1/500 the spin yaw is off by 0.025 rad (4.6 %).
+  double dt_s = 1.0 / 1000.0;
   double gravity_mps2 = 9.81;         ///< magnitude along -z of W, m/s^2, in [0, 50]
   int solver_iterations = 50;         ///< sequential-impulse iterations, in [1, 1000]
   double erp = 0.2;                   ///< contact error reduction, in [0, 1]
@@ -25,6 +26,9 @@ struct PhysicsConfig {
   /// While a belt slides, the friction row across the slip is scaled by this (so the box cone
   /// of Bullet's two rows approximates a round one), in [0, 1].
   double cross_slip_friction_scale = 0.2;
+  /// false: plain Bullet friction at every contact (no belt drive, no internal-edge fix): the
+  /// "bare Bullet" baseline of the benchmark, and for debugging. Not for trials.
+  bool belt_model = true;
   double loose_piece_friction = 0.8;  ///< mu of loose debris with terrain, in [0, 5]
   // Divergence: any of these ends the world with sim::DivergenceError.
   double max_linear_speed_mps = 20.0;      ///< any robot body, m/s, > 0

@@ -113,7 +113,7 @@ struct World::Impl {
                   btCollisionConfiguration* c, Impl* owner)
         : btDiscreteDynamicsWorld(d, b, s, c), owner_(owner) {}
     void solveConstraints(btContactSolverInfo& info) override {
-      owner_->prepare_contacts();
+      if (owner_->config.belt_model) owner_->prepare_contacts();
       btDiscreteDynamicsWorld::solveConstraints(info);
     }
     Impl* owner_;

@@ -1,0 +1,62 @@
+// Physics steps per second per core: the crawler on flat ground, on a step edge and on a rubble
+// field, with our belt model and with plain Bullet (same bodies, same contacts: the robot is
+// held still so both see the same contact set). The ratio of the two is the cost of the belt
+// model. Run: build/tests/bench/sim/sim_bench
+#include <benchmark/benchmark.h>
+
+#include "sim_fixture.hpp"
+
+namespace crawlbench::sim {
+namespace {
+
+enum Terrain { kFlat = 0, kStep = 1, kRubble = 2 };
+
+World make_world(int terrain, bool belt_model, int iterations) {
+  PhysicsConfig config;
+  config.belt_model = belt_model;
+  config.solver_iterations = iterations;
+  switch (terrain) {
+    case kFlat:
+      return World(testing::crawler(), testing::flat(), config, testing::start_pose());
+    case kStep:
+      // Straddling a 0.2 m step edge: front on top, rear on the ground, tilted.
+      return World(testing::crawler(), testing::step(0.2, 0.0), config,
+                   core::make_pose(core::Vec3(0.0, 0, 0.33), 0, -0.3, 0));
+    default:
+      return World(testing::crawler(), testing::rubble(), config,
+                   core::make_pose(core::Vec3(1.6, 0, 0.25), 0, 0, 0.3));
+  }
+}
+
+void BM_Steps(benchmark::State& state) {
+  const int terrain = static_cast<int>(state.range(0));
+  const bool belt_model = state.range(1) != 0;
+  const bool driving = state.range(2) != 0;
+  const int iterations = static_cast<int>(state.range(3));
+  World world = make_world(terrain, belt_model, iterations);
+  world.advance(1.0);  // settle
+  if (driving) world.set_velocity_command(0.2, 0.1);
+  double contacts = 0;
+  for (auto _ : state) {
+    world.step();
+    contacts += static_cast<double>(world.contacts().size());
+  }
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["contacts"] = contacts / static_cast<double>(state.iterations());
+  state.SetLabel(std::string(terrain == kFlat ? "flat" : terrain == kStep ? "step" : "rubble") +
+                 (belt_model ? " belts" : " bare") + (driving ? " driving" : " still") +
+                 " iter=" + std::to_string(iterations));
+}
+
+// Args: terrain, belt model, driving, solver iterations.
+BENCHMARK(BM_Steps)
+    ->ArgsProduct({{kFlat, kStep, kRubble}, {1, 0}, {0}, {50}})
+    ->ArgsProduct({{kFlat, kStep, kRubble}, {1}, {1}, {50}})
+    ->ArgsProduct({{kFlat}, {1, 0}, {0}, {10}})
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace crawlbench::sim
+
+BENCHMARK_MAIN();
