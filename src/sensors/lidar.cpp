@@ -155,6 +155,8 @@ core::PointCloud Lidar::scan(const RayScene& scene, const core::Pose& X_WR_start
 
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
+  // Rays of a packet share an origin and fan out from it: tell Embree they are coherent.
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   RTCRayHit16 packet;
   alignas(64) int valid[kPacket];
   float nominal[kPacket][3];
