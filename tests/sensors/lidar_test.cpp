@@ -1,8 +1,10 @@
 #include "sensors/lidar.hpp"
 
 #include <gtest/gtest.h>
+#include <xmmintrin.h>
 
 #include <cmath>
+#include <thread>
 
 #include "sensors/ray_scene.hpp"
 #include "test_scenes.hpp"
@@ -263,6 +265,43 @@ TEST(Lidar, NonRepetitivePatternChangesFromScanToScan) {
     EXPECT_GE(elevation, core::deg_to_rad(-7.0) - 1e-6);
     EXPECT_LE(elevation, core::deg_to_rad(52.0) + 1e-6);
   }
+}
+
+TEST(Lidar, ScansFromManyThreadsEqualTheSerialScan) {
+  // A committed scene may be traced concurrently; results depend only on the rng given.
+  auto device = make_embree_device();
+  terrain::TerrainMesh t = testing::flat_ground(20.0);
+  testing::append(t, testing::box_mesh(Vec3(0.5, 0.5, 0.5)),
+                  core::make_pose(Vec3(2, 1, 0.5), 0, 0, 0.4));
+  RayScene scene(device, t);
+  scene.commit();
+  const Lidar lidar(lidar_preset("os0-64"), core::make_pose(Vec3(0, 0, 0.3), 0, 0, 0));
+  const Pose X_WR = core::make_pose(Vec3(0, 0, 0.2), 0, 0, 0);
+  core::Rng serial_rng(77);
+  const auto serial = lidar.scan(scene, X_WR, 0.0, serial_rng);
+  std::vector<core::PointCloud> clouds(4);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 4; ++k) {
+    threads.emplace_back([&, k] {
+      core::Rng rng(77);
+      clouds[k] = lidar.scan(scene, X_WR, 0.0, rng);
+    });
+  }
+  for (auto& th : threads) th.join();
+  for (const auto& c : clouds) {
+    ASSERT_EQ(c.points_R.size(), serial.points_R.size());
+    for (size_t i = 0; i < c.points_R.size(); ++i) ASSERT_EQ(c.points_R[i], serial.points_R[i]);
+  }
+}
+
+TEST(ScopedFlushDenormals, SetsFtzDazAndRestoresTheCallersState) {
+  const unsigned int before = _mm_getcsr();
+  {
+    ScopedFlushDenormals guard;
+    EXPECT_EQ(_MM_GET_FLUSH_ZERO_MODE(), static_cast<unsigned int>(_MM_FLUSH_ZERO_ON));
+    EXPECT_NE(_mm_getcsr() & 0x0040u, 0u);  // DAZ bit
+  }
+  EXPECT_EQ(_mm_getcsr(), before);
 }
 
 TEST(RayScene, TracingUncommittedChangesThrows) {
