@@ -8,3 +8,4 @@ crawlbench_test(coverage_test SOURCES coverage_test.cpp DEPS crawlbench::sensors
 # Bullet only as the reference tracer of this test: the sensors library never links it.
 crawlbench_test(bullet_comparison_test SOURCES bullet_comparison_test.cpp
                 DEPS crawlbench::sensors crawlbench::bullet LABEL integration)
+crawlbench_test(sensors_config_test SOURCES sensors_config_test.cpp DEPS crawlbench::sensors)
