@@ -11,7 +11,7 @@ namespace crawlbench::control {
 using perception::Layer;
 
 KanazawaController::KanazawaController(KanazawaParams params, Variant variant)
-    : params_(std::move(params)), variant_(variant) {}
+    : params_(std::move(params)), variant_(variant), map_builder_(params_.grid_map) {}
 
 std::string_view KanazawaController::name() const {
   return variant_ == Variant::kFull ? "kanazawa2025" : "synchronized_2d";
@@ -69,8 +69,8 @@ ControlOutput KanazawaController::tick(const ControlInput& in) {
 
   // §4.2: the map in B (at the joint centre O).
   const perception::DilationShape shape{k.pulley_radius_m, k.flipper_width_m};
-  auto map = std::make_shared<perception::GridMap>(perception::build_map(
-      *in.cloud, in.roll_rad, in.pitch_rad, k.joint_centre_R, shape, params_.grid_map));
+  auto map = std::make_shared<perception::GridMap>(
+      map_builder_.build(*in.cloud, in.roll_rad, in.pitch_rad, k.joint_centre_R, shape));
   if (planar) {
     // The centre-line profile, extruded across the map.
     perception::LayerData& elev = map->layer(Layer::kElevation);

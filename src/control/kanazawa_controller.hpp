@@ -4,6 +4,7 @@
 
 #include "control/controller.hpp"
 #include "control/kanazawa_params.hpp"
+#include "perception/terrain_map.hpp"
 
 namespace crawlbench::control {
 
@@ -29,6 +30,7 @@ class KanazawaController final : public FlipperController {
 
   KanazawaParams params_;
   Variant variant_;
+  perception::MapBuilder map_builder_;  ///< buffers reused every tick
   // Per-trial state.
   bool started_ = false;
   double pitch_prev_ = 0.0;  ///< θ_prev of Eq. 22

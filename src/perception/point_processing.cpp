@@ -1,8 +1,10 @@
 #include "perception/point_processing.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace crawlbench::perception {
 
@@ -30,52 +32,67 @@ std::vector<core::Vec3> crop_radius(const std::vector<core::Vec3>& points_B, dou
 std::vector<core::Vec3> voxelize(const std::vector<core::Vec3>& points_B, double voxel_m,
                                  double extent_m) {
   if (!(voxel_m > 0.0)) return points_B;
+  VoxelWorkspace workspace;
+  std::vector<core::Vec3> out;
+  voxelize(points_B, voxel_m, extent_m, workspace, out);
+  return out;
+}
+
+void voxelize(const std::vector<core::Vec3>& points_B, double voxel_m, double extent_m,
+              VoxelWorkspace& ws, std::vector<core::Vec3>& out) {
+  out.clear();
+  if (!(voxel_m > 0.0)) {
+    out = points_B;
+    return;
+  }
   const int half = static_cast<int>(std::ceil(extent_m / voxel_m));
   const int side = 2 * half + 1;
   const size_t n_columns = static_cast<size_t>(side) * side;
-  struct Keyed {
-    int64_t z_key;
-    uint32_t index;
-  };
   // Counting sort by (x, y) column.
-  std::vector<uint32_t> column_of(points_B.size(), UINT32_MAX);
-  std::vector<uint32_t> start(n_columns + 1, 0);
+  ws.column_of.assign(points_B.size(), UINT32_MAX);
+  ws.start.assign(n_columns + 1, 0);
   for (size_t k = 0; k < points_B.size(); ++k) {
     const core::Vec3& p = points_B[k];
     const int ix = static_cast<int>(std::floor(p.x() / voxel_m + 0.5)) + half;
     const int iy = static_cast<int>(std::floor(p.y() / voxel_m + 0.5)) + half;
     if (ix < 0 || ix >= side || iy < 0 || iy >= side || !std::isfinite(p.z())) continue;
-    column_of[k] = static_cast<uint32_t>(ix * side + iy);
-    ++start[column_of[k] + 1];
+    ws.column_of[k] = static_cast<uint32_t>(ix * side + iy);
+    ++ws.start[ws.column_of[k] + 1];
   }
-  for (size_t c = 0; c < n_columns; ++c) start[c + 1] += start[c];
-  std::vector<Keyed> sorted(start[n_columns]);
-  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+  for (size_t c = 0; c < n_columns; ++c) ws.start[c + 1] += ws.start[c];
+  ws.sorted.resize(ws.start[n_columns]);
+  ws.fill.assign(ws.start.begin(), ws.start.end() - 1);
   for (size_t k = 0; k < points_B.size(); ++k) {
-    if (column_of[k] == UINT32_MAX) continue;
+    if (ws.column_of[k] == UINT32_MAX) continue;
     const int64_t iz = static_cast<int64_t>(std::floor(points_B[k].z() / voxel_m + 0.5));
-    sorted[fill[column_of[k]]++] = {iz, static_cast<uint32_t>(k)};
+    ws.sorted[ws.fill[ws.column_of[k]]++] = {iz, static_cast<uint32_t>(k)};
   }
-  std::vector<core::Vec3> out;
-  out.reserve(sorted.size() / 2 + 1);
   for (size_t c = 0; c < n_columns; ++c) {
-    const auto begin = sorted.begin() + start[c];
-    const auto end = sorted.begin() + start[c + 1];
+    const auto begin = ws.sorted.begin() + ws.start[c];
+    const auto end = ws.sorted.begin() + ws.start[c + 1];
     if (begin == end) continue;
-    // Stable so that the centroid sums in input order: deterministic to the last bit.
-    std::stable_sort(begin, end, [](const Keyed& a, const Keyed& b) { return a.z_key < b.z_key; });
+    // Insertion sort by z voxel: columns hold a few points, and it is stable, so the centroid
+    // sums run in input order (deterministic to the last bit).
+    for (auto it = begin + 1; it < end; ++it) {
+      const auto key = *it;
+      auto hole = it;
+      while (hole != begin && (hole - 1)->first > key.first) {
+        *hole = *(hole - 1);
+        --hole;
+      }
+      *hole = key;
+    }
     for (auto run = begin; run != end;) {
       auto run_end = run;
       core::Vec3 sum = core::Vec3::Zero();
-      while (run_end != end && run_end->z_key == run->z_key) {
-        sum += points_B[run_end->index];
+      while (run_end != end && run_end->first == run->first) {
+        sum += points_B[run_end->second];
         ++run_end;
       }
       out.push_back(sum / static_cast<double>(run_end - run));
       run = run_end;
     }
   }
-  return out;
 }
 
 LayerData dilated_elevation(const GridGeometry& geometry, const std::vector<core::Vec3>& points_B,
@@ -89,25 +106,38 @@ LayerData dilated_elevation(const GridGeometry& geometry, const std::vector<core
                                     -std::numeric_limits<double>::infinity());
   const int n_x = geometry.size_x();
   const int n_y = geometry.size_y();
+  // The index span of one cylinder is at most 2·(r_p + α/2)/α + 1 cells (+1 for the slack).
+  std::vector<double> column_z(static_cast<size_t>(2 * std::ceil((r + half_cell) / a) + 3));
   for (const core::Vec3& m : points_B) {
-    // Cells whose footprint comes within r_p (x) and w_f/2 (y) of the point. The index range
-    // is generous by one cell; the exact test below decides.
-    const int i_lo = std::max(0, geometry.index_x(m.x() - r - half_cell) - 1);
-    const int i_hi = std::min(n_x - 1, geometry.index_x(m.x() + r + half_cell) + 1);
-    const int j_lo = std::max(0, geometry.index_y(m.y() - half_w - half_cell) - 1);
-    const int j_hi = std::min(n_y - 1, geometry.index_y(m.y() + half_w + half_cell) + 1);
+    // Exactly the cells whose footprint comes within r_p (x) and w_f/2 (y) of the point:
+    // |x_c − m_x| ≤ r_p + α/2 and |y_c − m_y| ≤ w_f/2 + α/2.
+    const int c_x = (n_x - 1) / 2, c_y = (n_y - 1) / 2;
+    const int i_lo =
+        std::max(0, static_cast<int>(std::ceil((m.x() - r - half_cell) / a - 1e-9)) + c_x);
+    const int i_hi =
+        std::min(n_x - 1, static_cast<int>(std::floor((m.x() + r + half_cell) / a + 1e-9)) + c_x);
+    const int j_lo =
+        std::max(0, static_cast<int>(std::ceil((m.y() - half_w - half_cell) / a - 1e-9)) + c_y);
+    const int j_hi = std::min(
+        n_y - 1, static_cast<int>(std::floor((m.y() + half_w + half_cell) / a + 1e-9)) + c_y);
     if (i_lo > i_hi || j_lo > j_hi) continue;
+    // The height over column i depends on dx only (Eq. 1 has no y term): one sqrt per column.
+    const int n_i = i_hi - i_lo + 1;
+    assert(n_i <= static_cast<int>(column_z.size()));
+    for (int di = 0; di < n_i; ++di) {
+      const double dx = std::max(0.0, std::abs(geometry.cell_x(i_lo + di) - m.x()) - half_cell);
+      // Upper half of the circle r_p(cos θ, sin θ) in the x–z plane (Eq. 1); −∞: not reached.
+      column_z[di] =
+          dx > r ? -std::numeric_limits<double>::infinity() : m.z() + std::sqrt(r2 - dx * dx);
+    }
     for (int j = j_lo; j <= j_hi; ++j) {
       // y: the cylinder spans [m_y − w_f/2, m_y + w_f/2]; it reaches the footprint when the
-      // distance from m_y to it is at most w_f/2. Height does not depend on y (Eq. 1: h).
+      // distance from m_y to it is at most w_f/2.
       const double dy = std::max(0.0, std::abs(geometry.cell_y(j) - m.y()) - half_cell);
       if (dy > half_w) continue;
-      for (int i = i_lo; i <= i_hi; ++i) {
-        const double dx = std::max(0.0, std::abs(geometry.cell_x(i) - m.x()) - half_cell);
-        if (dx > r) continue;
-        // Upper half of the circle r_p(cos θ, sin θ) in the x–z plane (Eq. 1).
-        const double z = m.z() + std::sqrt(r2 - dx * dx);
-        if (z > h(i, j)) h(i, j) = z;
+      for (int di = 0; di < n_i; ++di) {
+        double& cell = h(i_lo + di, j);
+        if (column_z[di] > cell) cell = column_z[di];
       }
     }
   }

@@ -2,6 +2,8 @@
 /// Point cloud processing of Kanazawa et al. 2025 §4.2.1: R → B with the IMU's roll and pitch,
 /// crop to d_max, voxelise, and the elevation map of the cloud dilated by Eq. 1.
 
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/frames.hpp"
@@ -27,6 +29,17 @@ std::vector<core::Vec3> crop_radius(const std::vector<core::Vec3>& points_B, dou
 /// Output order: by column (x, then y), then z — deterministic for a given input.
 std::vector<core::Vec3> voxelize(const std::vector<core::Vec3>& points_B, double voxel_m,
                                  double extent_m);
+
+/// Buffers voxelize() reuses from call to call (a control loop should not allocate per tick).
+struct VoxelWorkspace {
+  std::vector<uint32_t> column_of;
+  std::vector<uint32_t> start;
+  std::vector<uint32_t> fill;
+  std::vector<std::pair<int64_t, uint32_t>> sorted;  ///< (z voxel, point index)
+};
+/// As voxelize(), writing into `out` (cleared first; must not alias the input).
+void voxelize(const std::vector<core::Vec3>& points_B, double voxel_m, double extent_m,
+              VoxelWorkspace& workspace, std::vector<core::Vec3>& out);
 
 /// The swept shape of Eq. 1: a horizontal cylinder of radius r_p with its axis along B's y,
 /// w_f wide, around every point.

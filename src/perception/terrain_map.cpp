@@ -89,16 +89,36 @@ void compute_reference_layers(GridMap& map, const GridMapParams& p) {
       threshold_mask(map.layer(Layer::kReferenceDiff), p.traverse_threshold_m);
 }
 
+GridMap MapBuilder::build(const core::PointCloud& cloud, double roll_rad, double pitch_rad,
+                          const core::Vec3& p_RO_R, const DilationShape& shape) {
+  GridMap map(make_geometry(params_));
+  const GridGeometry& g = map.geometry();
+  // R_BR = Ry(pitch)·Rx(roll), as to_base_frame(); crop as crop_radius().
+  const core::Mat3 R_BR = core::rot_y(pitch_rad) * core::rot_x(roll_rad);
+  const double d2 = params_.crop_radius_m * params_.crop_radius_m;
+  // The farthest a point can lie from the map and still raise a cell (Eq. 1's cylinder).
+  const double reach_x = ((g.size_x() - 1) / 2 + 0.5) * g.resolution() + shape.radius_m + 1e-9;
+  const double reach_y = ((g.size_y() - 1) / 2 + 0.5) * g.resolution() + 0.5 * shape.width_m + 1e-9;
+  points_B_.clear();
+  for (const core::Vec3& p_R : cloud.points_R) {
+    const core::Vec3 p = R_BR * (p_R - p_RO_R);
+    if (!p.allFinite() || p.x() * p.x() + p.y() * p.y() > d2) continue;
+    if (std::abs(p.x()) > reach_x || std::abs(p.y()) > reach_y) continue;
+    points_B_.push_back(p);
+  }
+  // Every kept point lies within the reach, so the voxel columns need only span it.
+  voxelize(points_B_, params_.voxel_size_m,
+           std::min(params_.crop_radius_m, std::max(reach_x, reach_y)), workspace_, voxels_B_);
+  map.layer(Layer::kElevation) = dilated_elevation(g, voxels_B_, shape);
+  compute_reference_layers(map, params_);
+  return map;
+}
+
 GridMap build_map(const core::PointCloud& cloud, double roll_rad, double pitch_rad,
                   const core::Vec3& p_RO_R, const DilationShape& shape,
                   const GridMapParams& params) {
-  GridMap map(make_geometry(params));
-  const std::vector<core::Vec3> points_B = voxelize(
-      crop_radius(to_base_frame(cloud.points_R, roll_rad, pitch_rad, p_RO_R), params.crop_radius_m),
-      params.voxel_size_m, params.crop_radius_m);
-  map.layer(Layer::kElevation) = dilated_elevation(map.geometry(), points_B, shape);
-  compute_reference_layers(map, params);
-  return map;
+  MapBuilder builder(params);
+  return builder.build(cloud, roll_rad, pitch_rad, p_RO_R, shape);
 }
 
 }  // namespace crawlbench::perception

@@ -42,6 +42,25 @@ GridGeometry make_geometry(const GridMapParams& params);
 /// Computes every layer after h_elev (§4.2.2, Eqs. 2–10), in place. h_elev must be set.
 void compute_reference_layers(GridMap& map, const GridMapParams& params);
 
+/// §4.2 with buffers kept from call to call (no large allocation per tick; page faults of
+/// fresh ~0.5 MB buffers cost more than the whole computation). One per controller; not
+/// thread-safe. The result equals build_map()'s.
+class MapBuilder {
+ public:
+  explicit MapBuilder(GridMapParams params) : params_(std::move(params)) {}
+  /// R → B, crop to d_max, drop points whose cylinder cannot reach the map (exact: they change
+  /// nothing), voxelise, dilate, then every layer.
+  GridMap build(const core::PointCloud& cloud, double roll_rad, double pitch_rad,
+                const core::Vec3& p_RO_R, const DilationShape& shape);
+  const GridMapParams& params() const { return params_; }
+
+ private:
+  GridMapParams params_;
+  std::vector<core::Vec3> points_B_;
+  std::vector<core::Vec3> voxels_B_;
+  VoxelWorkspace workspace_;
+};
+
 /// The whole of §4.2 for one cloud: R → B (roll, pitch of the IMU; origin p_RO_R), crop,
 /// voxelise, dilate (Eq. 1), then every layer.
 GridMap build_map(const core::PointCloud& cloud, double roll_rad, double pitch_rad,

@@ -85,3 +85,33 @@ TEST(BuildMap, OriginOffsetMakesHeightsRelativeToThePulleyAxes) {
 
 }  // namespace
 }  // namespace crawlbench::perception
+
+namespace crawlbench::perception {
+namespace {
+
+TEST(MapBuilder, ReusedBuffersGiveTheSameMapEveryTime) {
+  const auto step = [](double x, double y) { return x >= 0.4 + 0.3 * y ? 0.25 : 0.0; };
+  const core::Pose X_WR = core::make_pose(core::Vec3(0, 0, 0.082), 0.05, -0.1, 0.2);
+  const core::PointCloud cloud = test::height_field_cloud(step, X_WR);
+  const core::PointCloud flat = test::height_field_cloud([](double, double) { return 0.0; }, X_WR);
+  MapBuilder builder{GridMapParams{}};
+  const GridMap a = builder.build(cloud, 0.05, -0.1, core::Vec3::Zero(), DilationShape{});
+  builder.build(flat, 0.05, -0.1, core::Vec3::Zero(), DilationShape{});
+  const GridMap b = builder.build(cloud, 0.05, -0.1, core::Vec3::Zero(), DilationShape{});
+  const GridMap c =
+      build_map(cloud, 0.05, -0.1, core::Vec3::Zero(), DilationShape{}, GridMapParams{});
+  for (Layer layer : kAllLayers) {
+    // Bit-identical, NaN where NaN.
+    EXPECT_TRUE(
+        (a.layer(layer) == b.layer(layer) || (a.layer(layer).isNaN() && b.layer(layer).isNaN()))
+            .all())
+        << layer_name(layer);
+    EXPECT_TRUE(
+        (a.layer(layer) == c.layer(layer) || (a.layer(layer).isNaN() && c.layer(layer).isNaN()))
+            .all())
+        << layer_name(layer);
+  }
+}
+
+}  // namespace
+}  // namespace crawlbench::perception

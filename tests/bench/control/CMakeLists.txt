@@ -1,0 +1,2 @@
+crawlbench_benchmark(control_bench SOURCES control_bench.cpp DEPS crawlbench::control)
+add_dependencies(crawlbench_bench_all control_bench)
