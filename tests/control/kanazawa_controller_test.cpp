@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 
 #include "../perception/synthetic_terrain.hpp"
@@ -146,6 +147,37 @@ TEST(KanazawaController, RobotGeometryFromTheInputOverridesTheConfig) {
   KanazawaController d{KanazawaParams{}};
   in.kinematics = nullptr;
   EXPECT_NEAR(d.tick(in).introspection.target.p_B.z(), -0.05, 1e-9);
+}
+
+// Mid-flight on 0.2 m / 45° stairs (robot pitched 45° nose up, pulley axes r_p off the line
+// through the nosings), over one stair period: in driving mode the target pitch follows the
+// flight (the paper: driving-mode pitch ≈ 45°). Eq. 15 on one cell switches to traversing at
+// some positions of each stair (the chatter that mode_min_dwell_s/mode_hysteresis_m address).
+TEST(KanazawaController, StairsMidFlightDrivingPitchFollowsTheSlope) {
+  const double x0 = -2.0;  // the flight started 2 m behind
+  const auto stairs = [&](double x, double) {
+    return x <= x0 ? 0.0 : 0.2 * std::ceil((x - x0) / 0.2 - 1e-12);
+  };
+  int driving = 0, positions = 0;
+  for (int k = 0; k < 10; ++k, ++positions) {
+    const double x = -0.1 + 0.02 * k;
+    const double pitch = -core::kPi / 4;
+    const core::Pose X_WR =
+        core::make_pose(Vec3(x, 0, x - x0 + 0.2 + 0.082 * std::sqrt(2.0)), 0, pitch, 0);
+    const core::PointCloud cloud = test::height_field_cloud(stairs, X_WR);
+    KanazawaController c{KanazawaParams{}};
+    ControlInput in;
+    in.cloud = &cloud;
+    in.pitch_rad = pitch;
+    in.command = {0.2, 0.0};
+    const ControlOutput out = c.tick(in);
+    if (out.mode == Mode::kDriving) {
+      ++driving;
+      EXPECT_NEAR(rad_to_deg(out.introspection.target.raw_pitch_rad), -45.0, 5.0) << x;
+    }
+  }
+  EXPECT_GE(driving, positions / 2);
+  EXPECT_LT(driving, positions);  // Eq. 15 as printed switches within one stair
 }
 
 }  // namespace
