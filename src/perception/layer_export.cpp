@@ -120,4 +120,26 @@ void write_layer_png(const GridMap& map, Layer layer, const std::filesystem::pat
   png_destroy_write_struct(&png, &info);
 }
 
+void write_map_debug(const GridMap& map, const std::filesystem::path& directory,
+                     std::string_view stem, int pixels_per_cell) {
+  const std::string base(stem);
+  write_layers_csv(map, kAllLayers, directory / (base + ".csv"));
+  ColorRange heights;
+  for (Layer layer : {Layer::kElevation, Layer::kMedian, Layer::kDilated, Layer::kReference}) {
+    const LayerData& data = map.layer(layer);
+    for (Eigen::Index k = 0; k < data.size(); ++k) {
+      const double v = data.data()[k];
+      if (!std::isfinite(v)) continue;
+      heights.min = std::min(heights.min.value_or(v), v);
+      heights.max = std::max(heights.max.value_or(v), v);
+    }
+  }
+  for (Layer layer : kAllLayers) {
+    const bool is_height =
+        layer != Layer::kGaussDiff && layer != Layer::kReferenceDiff && !is_mask_layer(layer);
+    write_layer_png(map, layer, directory / (base + "_" + std::string(layer_name(layer)) + ".png"),
+                    pixels_per_cell, is_height ? heights : ColorRange{});
+  }
+}
+
 }  // namespace crawlbench::perception

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <span>
+#include <string_view>
 
 #include "perception/grid_map.hpp"
 
@@ -26,5 +27,11 @@ struct ColorRange {
 /// blue = 0, red = 1 as in Fig. 5; cells without data are grey. Throws core::FileError.
 void write_layer_png(const GridMap& map, Layer layer, const std::filesystem::path& file,
                      int pixels_per_cell = 8, ColorRange range = {});
+
+/// Writes every layer of a map for debugging: `<directory>/<stem>.csv` (all layers) and
+/// `<directory>/<stem>_<layer>.png` for each layer. Heights share one colour range (that of
+/// h_elev, h_med, h_dil and h_ref together) so the PNGs compare; differences use their own.
+void write_map_debug(const GridMap& map, const std::filesystem::path& directory,
+                     std::string_view stem, int pixels_per_cell = 8);
 
 }  // namespace crawlbench::perception

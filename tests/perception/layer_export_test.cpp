@@ -57,6 +57,17 @@ TEST(LayerExport, PngHasTheExpectedSize) {
   EXPECT_EQ(header[23], 12);
 }
 
+TEST(LayerExport, MapDebugWritesEveryLayer) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "map_debug";
+  std::filesystem::create_directories(dir);
+  write_map_debug(small_map(), dir, "tick7", 2);
+  EXPECT_TRUE(std::filesystem::exists(dir / "tick7.csv"));
+  for (Layer layer : kAllLayers) {
+    EXPECT_TRUE(std::filesystem::exists(dir / ("tick7_" + std::string(layer_name(layer)) + ".png")))
+        << layer_name(layer);
+  }
+}
+
 TEST(LayerExport, UnwritablePathThrows) {
   EXPECT_THROW(write_layer_png(small_map(), Layer::kMedian, "/nonexistent/dir/x.png"),
                core::FileError);
