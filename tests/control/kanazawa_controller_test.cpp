@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <vector>
 
 #include "../perception/synthetic_terrain.hpp"
 
@@ -178,6 +179,67 @@ TEST(KanazawaController, StairsMidFlightDrivingPitchFollowsTheSlope) {
   }
   EXPECT_GE(driving, positions / 2);
   EXPECT_LT(driving, positions);  // Eq. 15 as printed switches within one stair
+}
+
+// The optional mode deviations on the same flight, driven through one stair in time order
+// (0.02 m per 0.05 s tick): the paper's Eq. 15 switches several times within the stair; a
+// 0.5 s dwell holds the first switch; hysteresis leaves traversing later.
+TEST(KanazawaController, DwellAndHysteresisReduceModeSwitchesOnStairs) {
+  const double x0 = -2.0;
+  const auto stairs = [&](double x, double) {
+    return x <= x0 ? 0.0 : 0.2 * std::ceil((x - x0) / 0.2 - 1e-12);
+  };
+  const double pitch = -core::kPi / 4;
+  std::vector<core::PointCloud> clouds;
+  for (int k = 0; k < 11; ++k) {
+    const double x = -0.1 + 0.02 * k;
+    clouds.push_back(test::height_field_cloud(
+        stairs, core::make_pose(Vec3(x, 0, x - x0 + 0.2 + 0.082 * std::sqrt(2.0)), 0, pitch, 0)));
+  }
+  const auto switches = [&](const KanazawaParams& params) {
+    KanazawaController c{params};
+    int n = 0;
+    Mode last = Mode::kNone;
+    for (size_t k = 0; k < clouds.size(); ++k) {
+      ControlInput in;
+      in.time_s = 0.05 * static_cast<double>(k);
+      in.cloud = &clouds[k];
+      in.pitch_rad = pitch;
+      in.command = {0.2, 0.0};
+      const Mode mode = c.tick(in).mode;
+      if (last != Mode::kNone && mode != last) ++n;
+      last = mode;
+    }
+    return n;
+  };
+  KanazawaParams dwell, hysteresis;
+  dwell.pose_control.mode_min_dwell_s = 0.5;
+  hysteresis.pose_control.mode_hysteresis_m = 0.03;
+  const int paper = switches(KanazawaParams{});
+  EXPECT_GE(paper, 3);
+  EXPECT_LE(switches(dwell), 1);
+  EXPECT_LT(switches(hysteresis), paper);
+}
+
+// flipper_pose: measured places the flippers at the measured attitude and current height. On
+// flat ground with the body measured 10° nose down, the front joints sit 0.039 m below the
+// dilated ground: the shortest searched point (l' = 0.15) touches up to 0.15 sin θ ≤ 0.044,
+// θ ≤ 17°, so 15° from B, joint +25°. The rear joints are 0.039 m above it and reach down:
+// 0.29 sin θ ≤ −0.034 at −10° from B, joint −20°.
+TEST(KanazawaController, MeasuredFlipperPoseUsesTheImu) {
+  KanazawaParams p;
+  p.pose_control.flipper_pose = FlipperPose::kMeasured;
+  KanazawaController c{p};
+  const double pitch = core::deg_to_rad(10);
+  // The cloud as seen from the pitched body, its joint centre at the pulley-axis height.
+  const core::PointCloud cloud = test::height_field_cloud(
+      [](double, double) { return 0.0; }, core::make_pose(Vec3(0, 0, 0.082), 0, pitch, 0));
+  ControlInput in;
+  in.cloud = &cloud;
+  in.pitch_rad = pitch;
+  const ControlOutput out = c.tick(in);
+  EXPECT_NEAR(rad_to_deg(out.joint_targets_rad[0]), 25.0, 1e-6);
+  EXPECT_NEAR(rad_to_deg(out.joint_targets_rad[1]), -20.0, 1e-6);
 }
 
 }  // namespace
