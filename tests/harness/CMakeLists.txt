@@ -2,6 +2,7 @@ crawlbench_test(harness_statistics_test SOURCES statistics_test.cpp DEPS crawlbe
 crawlbench_test(harness_distributions_test SOURCES distributions_test.cpp DEPS crawlbench::harness)
 crawlbench_test(harness_suite_test SOURCES suite_test.cpp DEPS crawlbench::harness)
 crawlbench_test(harness_metrics_test SOURCES metrics_test.cpp DEPS crawlbench::harness)
+crawlbench_test(harness_progress_test SOURCES progress_test.cpp DEPS crawlbench::harness)
 
 # The synthetic runner is a test double (no physics) for the scheduler and output tests.
 add_library(crawlbench_harness_testing STATIC synthetic_runner.cpp)
@@ -12,4 +13,5 @@ target_include_directories(crawlbench_harness_testing PUBLIC ${CMAKE_CURRENT_SOU
 # The run command is compiled in here (src/app wires it into the crawlbench binary).
 crawlbench_test(harness_batch_test LABEL integration
   SOURCES batch_test.cpp ${PROJECT_SOURCE_DIR}/src/app/run_command.cpp
+          ${PROJECT_SOURCE_DIR}/src/app/merge_command.cpp
   DEPS crawlbench_harness_testing CLI11::CLI11)

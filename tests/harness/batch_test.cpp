@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/merge_command.hpp"
 #include "app/run_command.hpp"
 #include "harness/records.hpp"
 #include "harness/run.hpp"
@@ -139,6 +140,33 @@ TEST_F(Batch, MergeRefusesShardsOfDifferentSuites) {
   EXPECT_THROW(merge_results({dir_ / "a", dir_ / "b"}, dir_ / "m", out, err), core::InputError);
 }
 
+TEST_F(Batch, RunAndMergeCommandsParseTheirOptions) {
+  const fs::path suite = write_suite(kSuite);
+  auto cli = [&](std::vector<std::string> args) {
+    CLI::App app;
+    app::CommandResult result;
+    app::add_run_command(app, result, synthetic());
+    app::add_merge_command(app, result);
+    args.insert(args.begin(), "crawlbench");
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    app.parse(static_cast<int>(argv.size()), argv.data());
+    return result.exit_code;
+  };
+  const std::string s = suite.string();
+  EXPECT_EQ(cli({"run", s, "-o", (dir_ / "a").string(), "--shard", "0/2", "--trials", "2", "-q"}),
+            core::ExitCode::kOk);
+  EXPECT_EQ(cli({"run", s, "-o", (dir_ / "b").string(), "--shard", "1/2", "--trials", "2", "-q",
+                 "-j", "1"}),
+            core::ExitCode::kOk);
+  EXPECT_EQ(
+      cli({"merge", (dir_ / "a").string(), (dir_ / "b").string(), "-o", (dir_ / "m").string()}),
+      core::ExitCode::kOk);
+  EXPECT_EQ(read_records(dir_ / "m" / "trials.jsonl").size(), 8u);  // 3 grid points x 2 + 2
+  EXPECT_THROW(cli({"run", s, "--shard", "2/2"}), core::InputError);
+  EXPECT_THROW(cli({"run", (dir_ / "missing.yaml").string(), "--list"}), core::ConfigError);
+}
+
 TEST_F(Batch, OneTrialReRunsAloneWithTheSameRecord) {
   const fs::path suite = write_suite(kSuite);
   run(suite, dir_ / "all", 2);
@@ -218,6 +246,45 @@ scenarios:
   std::vector<std::string> iso_ok;
   for (const json& r : by["ok"]) iso_ok.push_back(without_wall_time(r).dump());
   EXPECT_EQ(iso_ok, stable_lines(dir_ / "ref"));
+}
+
+TEST_F(Batch, IsolatedWorkerThatIgnoresItsWallLimitIsKilled) {
+  const fs::path suite = write_suite(R"(kind: suite
+name: spin
+seed: 3
+limits: {wall_time_s: 0.2}
+success: {goal: {x_min_m: 2.0}, time_limit_s: 8}
+scenarios:
+  - {name: ok, terrain: {height_m: 0.1}, trials: 2}
+  - {name: spin, terrain: {behaviour: spin}, trials: 1}
+)");
+  const auto start = std::chrono::steady_clock::now();
+  run(suite, dir_ / "iso", 2, {}, true);
+  const double took =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(took, 5.0);
+  const auto records = read_records(dir_ / "iso" / "trials.jsonl");
+  ASSERT_EQ(records.size(), 3u);
+  EXPECT_EQ(records[2]["trial_id"], "spin#0");
+  EXPECT_EQ(records[2]["outcome"], "error");
+  EXPECT_NE(records[2]["message"].get<std::string>().find("worker process was killed"),
+            std::string::npos)
+      << records[2].dump();
+}
+
+TEST_F(Batch, ListPrintsTheExpandedTrialsAndRunsNothing) {
+  const fs::path suite = write_suite(kSuite);
+  RunOptions o;
+  o.suite_file = suite;
+  o.output_dir = dir_ / "never";
+  o.list = true;
+  o.selection.filter = "step";
+  std::ostringstream out, err;
+  run_suite(o, synthetic(), out, err);
+  EXPECT_FALSE(fs::exists(dir_ / "never"));
+  EXPECT_NE(out.str().find("18 trials of suite 'synthetic'"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("step#4  seed="), std::string::npos);
+  EXPECT_NE(out.str().find("terrain.height_m=0.25"), std::string::npos);
 }
 
 TEST_F(Batch, TrajectoriesAreRecordedAt20Hz) {

@@ -33,6 +33,9 @@ TrialResult SyntheticRunner::run(const Trial& trial, const TrialContext& context
   if (sleep_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(sleep_ms));
   if (behaviour == "throw") throw std::runtime_error("synthetic failure on purpose");
   if (behaviour == "segv") std::raise(SIGSEGV);
+  if (behaviour == "spin") {  // never polls the context: only --isolate can stop it
+    for (;;) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
 
   core::Rng rng = core::Rng(trial.seed).stream("synthetic");
   const double capability = rng.uniform(0.15, 0.45);  // highest step this "robot" climbs

@@ -3,7 +3,8 @@
 /// its resolved YAML, so the harness (scheduler, outputs, resume, shards, isolation) can be
 /// tested without the simulator. It reads:
 ///   terrain.height_m      obstacle height at x = 1 m (default 0.2)
-///   terrain.behaviour     normal | throw | nan | diverge | hang | segv (default normal)
+///   terrain.behaviour     normal | throw | nan | diverge | hang (polls the
+///                         context) | spin (never polls) | segv (default normal)
 ///   command.v_mps         forward speed (default 0.5)
 ///   physics.dt_s          step (default 0.01)
 ///   physics.work_per_step CPU work per step, in sin() calls (default 0), for benchmarks

@@ -75,8 +75,8 @@ BENCHMARK(BM_SchedulerOverheadPerTrial)->Unit(benchmark::kMillisecond)->UseRealT
 
 /// A fixed Monte Carlo suite of CPU-bound trials at -j1 and -j2, and the speed-up.
 void BM_SpeedUpOneToTwoThreads(benchmark::State& state) {
-  const SuiteSpec suite = read_suite_string(suite_text(static_cast<int>(state.range(0)), 40),
-                                            "bench.yaml", ".");
+  const SuiteSpec suite =
+      read_suite_string(suite_text(static_cast<int>(state.range(0)), 40), "bench.yaml", ".");
   BatchStats one, two;
   for (auto _ : state) {
     one = run_batch(suite, 1);
