@@ -242,5 +242,24 @@ TEST(KanazawaController, MeasuredFlipperPoseUsesTheImu) {
   EXPECT_NEAR(rad_to_deg(out.joint_targets_rad[1]), -20.0, 1e-6);
 }
 
+TEST(KanazawaController, SameInputsGiveBitIdenticalOutputs) {
+  const auto oblique = [](double x, double y) { return x >= 0.5 + y ? 0.3 : 0.0; };
+  const core::PointCloud cloud =
+      test::height_field_cloud(oblique, core::make_pose(Vec3(0, 0, 0.082), 0.02, -0.05, 0.3));
+  ControlInput in;
+  in.cloud = &cloud;
+  in.roll_rad = 0.02;
+  in.pitch_rad = -0.05;
+  in.command = {0.2, 0.1};
+  KanazawaController a{KanazawaParams{}}, b{KanazawaParams{}};
+  for (int k = 0; k < 3; ++k, in.time_s += 0.05) {
+    const ControlOutput oa = a.tick(in), ob = b.tick(in);
+    EXPECT_EQ(oa.joint_targets_rad, ob.joint_targets_rad);
+    EXPECT_EQ(oa.introspection.target.pitch_rad, ob.introspection.target.pitch_rad);
+    EXPECT_EQ(oa.introspection.target.p_B, ob.introspection.target.p_B);
+    EXPECT_EQ(oa.mode, ob.mode);
+  }
+}
+
 }  // namespace
 }  // namespace crawlbench::control
