@@ -144,6 +144,19 @@ std::vector<sensors::RayMesh> link_meshes(const robot::RobotModel& model) {
   return meshes;
 }
 
+/// The centre of the four flipper joint axes in R (the controller's map origin, Eq. 24).
+core::Vec3 flipper_joint_centre_R(const robot::RobotModel& model,
+                                  const std::vector<core::Pose>& X_RL) {
+  core::Vec3 sum = core::Vec3::Zero();
+  int count = 0;
+  for (int joint : model.flipper_joints) {
+    if (joint < 0) continue;
+    sum += X_RL[model.joints[joint].child_link].translation();
+    ++count;
+  }
+  return count > 0 ? core::Vec3(sum / count) : core::Vec3::Zero();
+}
+
 /// Centre of mass of the whole robot in W.
 core::Vec3 centre_of_mass_W(const robot::RobotModel& model, const std::vector<core::Pose>& X_WL) {
   core::Vec3 sum = core::Vec3::Zero();
@@ -243,6 +256,7 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
   kinematics.flipper_length_m = model.config.kinematics.l_f_m;
   kinematics.flipper_width_m = model.config.kinematics.w_f_m;
   kinematics.pulley_radius_m = model.config.kinematics.r_p_m;
+  kinematics.joint_centre_R = flipper_joint_centre_R(model, X_RL_all);
 
   MetricsConfig metrics_config = trial.metrics;
   metrics_config.robot_mass_kg = world.robot_mass_kg();
