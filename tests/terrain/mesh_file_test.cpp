@@ -9,6 +9,11 @@
 #include "mesh_checks.hpp"
 #include "terrain/terrain_spec.hpp"
 
+// Assimp 5.2's STL importer leaks about 2.4 kB when it throws on a corrupt file (its own
+// allocations, reproduced with a bare Importer::ReadFile). LeakSanitizer calls this hook in
+// sanitizer builds; leaks anywhere else still fail the test.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libassimp.so"; }
+
 namespace crawlbench::terrain {
 namespace {
 
