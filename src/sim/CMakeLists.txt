@@ -1,2 +1,3 @@
-crawlbench_library(sim SOURCES physics_config.cpp world.cpp DEPS
-                       crawlbench::core crawlbench::robot crawlbench::bullet Eigen3::Eigen)
+crawlbench_library(sim
+  SOURCES catalog.cpp physics_config.cpp world.cpp
+  DEPS crawlbench::core crawlbench::robot crawlbench::bullet Eigen3::Eigen)

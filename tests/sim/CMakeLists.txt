@@ -3,3 +3,4 @@ crawlbench_test(world_test SOURCES world_test.cpp DEPS crawlbench::sim LABEL int
 crawlbench_test(climb_test SOURCES climb_test.cpp DEPS crawlbench::sim LABEL integration)
 crawlbench_test(determinism_test SOURCES determinism_test.cpp DEPS crawlbench::sim Threads::Threads LABEL integration)
 crawlbench_test(convergence_study_test SOURCES convergence_study_test.cpp DEPS crawlbench::sim LABEL slow)
+crawlbench_test(physics_config_test SOURCES physics_config_test.cpp DEPS crawlbench::sim LABEL unit)

@@ -273,5 +273,32 @@ TEST(World, IsMovable) {
   EXPECT_GT(b.X_WR().translation().x(), 0.15);
 }
 
+TEST(World, PushesLoosePieces) {
+  PhysicsConfig config;
+  terrain::TerrainMesh terrain = testing::flat();
+  terrain::LoosePiece box;
+  const double h = 0.05;  // a 10 cm cube, 2 kg, 0.9 m ahead
+  for (int i = 0; i < 8; ++i) {
+    box.vertices_P.emplace_back((i & 1) ? h : -h, (i & 2) ? h : -h, (i & 4) ? h : -h);
+  }
+  box.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                   {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  box.X_WP = core::make_pose(core::Vec3(0.9, 0.0, h + 0.001), 0, 0, 0);
+  box.mass_kg = 2.0;
+  terrain.loose_pieces.push_back(box);
+  World world(crawler(), terrain, config, start_pose());
+  world.advance(0.3);
+  EXPECT_NEAR(world.loose_piece_poses_W()[0].translation().z(), h, 0.005);
+  world.set_velocity_command(0.2, 0.0);
+  bool touched = false;
+  for (int i = 0; i < 5000; ++i) {
+    world.step();
+    for (const auto& c : world.contacts()) touched |= c.with_loose_piece;
+  }
+  EXPECT_TRUE(touched);
+  // Pushed (or climbed over and left behind): it moved from where it was.
+  EXPECT_GT((world.loose_piece_poses_W()[0].translation() - box.X_WP.translation()).norm(), 0.05);
+}
+
 }  // namespace
 }  // namespace crawlbench::sim

@@ -1,0 +1,42 @@
+#include "sim/physics_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sim/catalog.hpp"
+
+namespace crawlbench::sim {
+namespace {
+
+PhysicsConfig read(const std::string& text) {
+  return core::read_config_string(text, "physics.yaml", read_physics_config);
+}
+
+TEST(PhysicsConfig, Defaults) {
+  PhysicsConfig c = read("{}");
+  EXPECT_DOUBLE_EQ(c.dt_s, 1.0 / 1000);
+  EXPECT_EQ(c.solver_iterations, 50);
+  EXPECT_DOUBLE_EQ(c.belt_friction, 0.8);
+  EXPECT_TRUE(c.belt_model);
+}
+
+TEST(PhysicsConfig, ReadsAndChecksRanges) {
+  PhysicsConfig c = read("dt_s: 0.002\nbelt_friction: 1.0\nsolver_iterations: 20\n");
+  EXPECT_DOUBLE_EQ(c.dt_s, 0.002);
+  EXPECT_DOUBLE_EQ(c.belt_friction, 1.0);
+  EXPECT_EQ(c.solver_iterations, 20);
+  EXPECT_THROW(read("dt_s: 0\n"), core::ConfigError);
+  EXPECT_THROW(read("dt_s: 0.1\n"), core::ConfigError);
+  EXPECT_THROW(read("erp: 2\n"), core::ConfigError);
+  EXPECT_THROW(read("solver_iterations: 0\n"), core::ConfigError);
+  EXPECT_THROW(read("belt_fricton: 0.8\n"), core::ConfigError);
+}
+
+TEST(SimCatalog, ListsTheContactParts) {
+  const core::Catalog c = catalog();
+  int parts = 0;
+  for (const auto& e : c) parts += e.category == "contact part";
+  EXPECT_EQ(parts, 5);
+}
+
+}  // namespace
+}  // namespace crawlbench::sim
