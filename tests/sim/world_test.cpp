@@ -300,5 +300,22 @@ TEST(World, PushesLoosePieces) {
   EXPECT_GT((world.loose_piece_poses_W()[0].translation() - box.X_WP.translation()).norm(), 0.05);
 }
 
+TEST(World, TerrainSeamsDoNotKickTheRobot) {
+  // The ramp mesh has a seam between coplanar triangles at x = -0.32. Without the internal-edge
+  // fix the tracks crossing it got normals tilted 68 deg backwards and the robot yawed 0.015 rad.
+  PhysicsConfig config;
+  World world(crawler(), testing::ramp(core::deg_to_rad(25), 0.6, 0.5), config, start_pose(-0.4));
+  world.advance(0.5);
+  world.set_velocity_command(0.2, 0.0);
+  double min_nz = 1.0;
+  for (int i = 0; i < 1000; ++i) {  // 1 s, all on the flat part
+    world.step();
+    for (const auto& c : world.contacts()) min_nz = std::min(min_nz, c.n_W.z());
+  }
+  EXPECT_GT(min_nz, 0.9999);
+  EXPECT_LT(std::abs(testing::yaw_of(world.X_WR())), 1e-3);
+  EXPECT_LT(std::abs(world.X_WR().translation().y()), 1e-3);
+}
+
 }  // namespace
 }  // namespace crawlbench::sim
