@@ -307,6 +307,7 @@ SuiteSpec finish_suite(Reader& reader, const YAML::Node& merged, const fs::path&
     }
     if (!doc["terrain"]) reader.report(spec.where, where + ".terrain", "missing: no terrain");
     spec.document = doc;
+    spec.document_yaml = emit_yaml(doc);
     spec.grid_axes = find_grid_axes(doc);
     spec.grid_points = grid_point_count(spec.grid_axes);
     YAML::Node e(YAML::NodeType::Map);
@@ -427,7 +428,8 @@ Trial make_trial(const SuiteSpec& suite, const TrialRef& ref) {
   t.grid_point = static_cast<size_t>(ref.index % scenario.grid_points);
   t.repetition = ref.index / scenario.grid_points;
   t.seed = core::trial_seed(suite.seed, scenario.name, ref.index);
-  Resolution r = resolve_parameters(scenario.document, t.grid_point, t.seed);
+  const YAML::Node document = YAML::Load(scenario.document_yaml);  // this thread's own tree
+  Resolution r = resolve_parameters(document, t.grid_point, t.seed);
   YAML::Node doc(YAML::NodeType::Map);
   YAML::Node meta(YAML::NodeType::Map);
   meta["suite"] = suite.name;

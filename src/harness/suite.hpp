@@ -46,6 +46,9 @@ struct ScenarioSpec {
   std::string name;
   uint64_t trials = 0;  ///< repetitions of every grid point, >= 1
   YAML::Node document;  ///< trial document with distributions still in it
+  /// `document` as text: make_trial parses its own copy from it, because yaml-cpp does not
+  /// promise that concurrent reads of one shared tree are safe.
+  std::string document_yaml;
   std::vector<GridAxis> grid_axes;
   size_t grid_points = 1;      ///< product of the grid sizes
   std::string terrain_name;    ///< the terrains/ name, empty for an inline terrain

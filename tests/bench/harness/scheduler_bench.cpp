@@ -43,11 +43,12 @@ struct BatchStats {
   size_t trials = 0;
 };
 
-BatchStats run_batch(const SuiteSpec& suite, int jobs) {
+BatchStats run_batch(const SuiteSpec& suite, int jobs, bool isolate = false) {
   const auto refs = expand_trials(suite, {});
   testing::SyntheticRunner runner;
   SchedulerOptions options;
   options.jobs = jobs;
+  options.isolate = isolate;
   std::atomic<size_t> bytes{0};
   std::mutex mutex;
   BatchStats stats;
@@ -93,6 +94,19 @@ BENCHMARK(BM_SpeedUpOneToTwoThreads)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(2);
+
+/// Isolated workers (one forked process per trial): throughput and the peak memory of one
+/// worker (getrusage(RUSAGE_CHILDREN) reports the largest child's peak RSS).
+void BM_IsolatedWorkers(benchmark::State& state) {
+  const SuiteSpec suite = read_suite_string(suite_text(200, 100), "bench.yaml", ".");
+  BatchStats stats;
+  for (auto _ : state) stats = run_batch(suite, 2, true);
+  rusage children{};
+  getrusage(RUSAGE_CHILDREN, &children);
+  state.counters["trials_per_s"] = static_cast<double>(stats.trials) / stats.wall_s;
+  state.counters["peak_rss_per_worker_MiB"] = static_cast<double>(children.ru_maxrss) / 1024.0;
+}
+BENCHMARK(BM_IsolatedWorkers)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
 /// Memory over many trials: peak RSS after 2,000 and after 10,000 trials must not grow with
 /// the count (no per-trial leak). Reported, not asserted.
