@@ -32,7 +32,11 @@ TrialResult SyntheticRunner::run(const Trial& trial, const TrialContext& context
   const int sleep_ms = value_or(physics, "sleep_ms", 0);
   if (sleep_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(sleep_ms));
   if (behaviour == "throw") throw std::runtime_error("synthetic failure on purpose");
-  if (behaviour == "segv") std::raise(SIGSEGV);
+  if (behaviour == "segv") {
+    // The default action, so that a sanitizer's handler does not turn the crash into exit(1).
+    std::signal(SIGSEGV, SIG_DFL);
+    std::raise(SIGSEGV);
+  }
   if (behaviour == "spin") {  // never polls the context: only --isolate can stop it
     for (;;) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
