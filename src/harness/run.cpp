@@ -179,6 +179,8 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
     print_list(suite, refs, out);
     return report;
   }
+  // Built before any file is written, so a suite the runner refuses leaves no half-made folder.
+  std::unique_ptr<TrialRunner> runner = factory(suite);
   const fs::path dir = options.output_dir.empty()
                            ? fs::path("results") / (suite.name + "-" + utc_now("%Y%m%dT%H%M%SZ"))
                            : options.output_dir;
@@ -244,7 +246,6 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
   const bool record_any = options.record != RecordMode::kNone;
   if (record_any) fs::create_directories(dir / "trajectories");
 
-  std::unique_ptr<TrialRunner> runner = factory(suite);
   RecordWriter writer(records_file);
   Progress progress(err, progress_style(options.progress), report.trials_total,
                     report.trials_skipped, done_successes);

@@ -167,6 +167,17 @@ TEST_F(Batch, RunAndMergeCommandsParseTheirOptions) {
   EXPECT_THROW(cli({"run", (dir_ / "missing.yaml").string(), "--list"}), core::ConfigError);
 }
 
+TEST_F(Batch, ARunnerThatRefusesTheSuiteLeavesNoOutputFolder) {
+  const fs::path suite = write_suite(kSuite);
+  RunOptions o;
+  o.suite_file = suite;
+  o.output_dir = dir_ / "refused";
+  o.progress = ProgressMode::kQuiet;
+  std::ostringstream out, err;
+  EXPECT_THROW(run_suite(o, app::default_runner_factory(), out, err), core::InputError);
+  EXPECT_FALSE(fs::exists(dir_ / "refused"));
+}
+
 TEST_F(Batch, OneTrialReRunsAloneWithTheSameRecord) {
   const fs::path suite = write_suite(kSuite);
   run(suite, dir_ / "all", 2);
@@ -348,7 +359,7 @@ bool wait_for_lines(const fs::path& file, size_t n, double timeout_s) {
 
 std::string slow_suite() {
   std::string s = kSuite;
-  s.replace(s.find("physics: {dt_s: 0.01}"), 21, "physics: {dt_s: 0.01, sleep_ms: 40}");
+  s.replace(s.find("physics: {dt_s: 0.01}"), 21, "physics: {dt_s: 0.01, sleep_ms: 60}");
   return s;
 }
 
