@@ -16,6 +16,7 @@
 #include "app/run_command.hpp"
 #include "harness/records.hpp"
 #include "harness/run.hpp"
+#include "harness/scheduler.hpp"
 #include "synthetic_runner.hpp"
 
 namespace crawlbench::harness {
@@ -176,6 +177,42 @@ TEST_F(Batch, ARunnerThatRefusesTheSuiteLeavesNoOutputFolder) {
   std::ostringstream out, err;
   EXPECT_THROW(run_suite(o, app::default_runner_factory(), out, err), core::InputError);
   EXPECT_FALSE(fs::exists(dir_ / "refused"));
+}
+
+/// Counts how many trials run at the same moment (each sleeps, so this holds under load).
+class ConcurrencyProbe : public TrialRunner {
+ public:
+  TrialResult run(const Trial& trial, const TrialContext& context) const override {
+    const int now = ++in_flight_;
+    int seen = max_.load();
+    while (now > seen && !max_.compare_exchange_weak(seen, now)) {
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    --in_flight_;
+    return testing::SyntheticRunner().run(trial, context);
+  }
+  int max() const { return max_.load(); }
+
+ private:
+  mutable std::atomic<int> in_flight_{0}, max_{0};
+};
+
+TEST_F(Batch, JobsSetHowManyTrialsRunAtOnce) {
+  const SuiteSpec suite = read_suite_file(write_suite(kSuite));
+  const auto refs = expand_trials(suite, {"step", {}, "", 0, 1});
+  for (int jobs : {1, 2}) {
+    ConcurrencyProbe probe;
+    SchedulerOptions options;
+    options.jobs = jobs;
+    size_t finished = 0;
+    std::mutex m;
+    run_trials(suite, refs, probe, options, [&](FinishedTrial&&) {
+      std::lock_guard<std::mutex> lock(m);
+      ++finished;
+    });
+    EXPECT_EQ(finished, refs.size());
+    EXPECT_EQ(probe.max(), jobs);
+  }
 }
 
 TEST_F(Batch, OneTrialReRunsAloneWithTheSameRecord) {
