@@ -7,6 +7,7 @@
 #include "app/commands.hpp"
 #include "app/merge_command.hpp"
 #include "app/run_command.hpp"
+#include "app/terrain_command.hpp"
 #include "core/config_reader.hpp"
 
 namespace {
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   crawlbench::app::add_validate_command(app, result);
   crawlbench::app::add_run_command(app, result);
   crawlbench::app::add_merge_command(app, result);
+  crawlbench::app::add_terrain_command(app, result);
 
   try {
     app.parse(argc, argv);
