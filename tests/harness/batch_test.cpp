@@ -233,7 +233,7 @@ TEST_F(Batch, TrialsThatThrowDivergeOrOverrunAreErrorsAndTheRestCompletes) {
   const fs::path suite = write_suite(R"(kind: suite
 name: faults
 seed: 1
-limits: {wall_time_s: 0.3}
+limits: {wall_time_s: 2.0}  # a normal trial takes milliseconds, even under a sanitizer
 success: {goal: {x_min_m: 2.0}, time_limit_s: 8}
 command: {v_mps: 0.5}
 scenarios:
