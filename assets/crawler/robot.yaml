@@ -41,7 +41,8 @@ kinematics:
 
 # Flipper position control: tau = kp e + ki sum(e dt) - kd theta_dot (e = theta* - theta),
 # sampled at rate_hz and held, clamped to the URDF effort limit; the integral only runs while
-# |e| < integral_band_rad and the output is not saturated; the URDF velocity limit is enforced by the motor (an
+# output is not saturated and |e| < integral_band_rad or the joint stalls (|rate| < 0.1 rad/s);
+# the URDF velocity limit is enforced by the motor (an
 # implicit velocity constraint, like a gear motor's no-load speed). The URDF limits (100 N m,
 # 1.5 rad/s) stand for a 200 W brushless motor (~0.5 N m, 3000 rpm) behind a 1:200 harmonic
 # drive: 100 N m peak, 1.5 rad/s (86 deg/s) at the output.

@@ -38,7 +38,8 @@ struct KinematicsConfig {
 /// Flipper joint position control, sampled at rate_hz and held between samples:
 /// tau = kp e + ki sum(e dt) - kd rate, e = target - angle, clamped to the joint effort. The
 /// integral (a real servo's) removes the droop under the robot's weight; it only integrates
-/// while |e| < integral_band_rad and the output is not saturated (anti-windup).
+/// while the output is not saturated and |e| < integral_band_rad or the joint stalls
+/// (|rate| < 0.1 rad/s) short of its target under load (anti-windup).
 struct JointPdConfig {
   double rate_hz = 100.0;           ///< sample rate, Hz, in (0, 2000]
   double kp_Nm_per_rad = 600.0;     ///< N m / rad, >= 0

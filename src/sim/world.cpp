@@ -772,7 +772,10 @@ void World::Impl::apply_joint_control() {
       const double e = flipper_targets[f] - q;
       const double period = pd_period_steps * config.dt_s;
       const double pd_tau = pd.kp_Nm_per_rad * e - pd.kd_Nms_per_rad * qd;
-      if (std::abs(e) < pd.integral_band_rad && std::abs(pd_tau + h.integral_torque) < h.effort) {
+      // Integrate near the target, or when the joint stalls short of it under load; never
+      // while saturated or while moving toward a far target (that would overshoot).
+      if ((std::abs(e) < pd.integral_band_rad || std::abs(qd) < 0.1) &&
+          std::abs(pd_tau + h.integral_torque) < h.effort) {
         h.integral_torque += pd.ki_Nm_per_rad_s * e * period;
         h.integral_torque = std::clamp(h.integral_torque, -h.effort, h.effort);
       }

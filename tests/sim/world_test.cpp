@@ -117,6 +117,17 @@ TEST(World, FlipperAnglesRaiseTipsAndReadBack) {
   // The LiDAR link sits on top of the body.
   const core::Vec3 lidar = X[model.lidar_link].translation() - world.X_WR().translation();
   EXPECT_NEAR(lidar.z(), 0.15, 1e-3);
+  // Targets beyond the joint limit are clamped to +-70 deg, also when pushing a rear tip down
+  // into the ground lifts that corner of the robot (within the 100 N m effort limit).
+  world.set_flipper_targets({2.0, -2.0, 0.0, 0.0});
+  world.advance(2.0);
+  const auto held = world.flipper_states();
+  std::printf("LF at +limit %.4f rad; LB pushing down %.4f rad with %.1f N m\n", held[0].angle_rad,
+              held[1].angle_rad, held[1].torque_Nm);
+  EXPECT_NEAR(held[0].angle_rad, core::deg_to_rad(70), 0.02);
+  EXPECT_NEAR(held[1].angle_rad, core::deg_to_rad(-70), 0.02);
+  EXPECT_LT(held[1].torque_Nm, -10.0);
+  EXPECT_GT(held[1].torque_Nm, -100.0 - 1.0);
 }
 
 TEST(World, FlipperStepResponse) {
@@ -127,12 +138,14 @@ TEST(World, FlipperStepResponse) {
   world.set_flipper_targets({0.5, 0.0, 0.0, 0.0});
   double peak = 0;
   double settle = -1;
+  double max_rate = 0;
   const double t0 = world.time_s();
   std::vector<std::pair<double, double>> trace;
   while (world.time_s() - t0 < 2.0) {
     world.step();
     const double q = world.flipper_states()[0].angle_rad;
     peak = std::max(peak, q);
+    max_rate = std::max(max_rate, std::abs(world.flipper_states()[0].velocity_radps));
     if (std::abs(q - 0.5) > 0.02 * 0.5)
       settle = -1;
     else if (settle < 0)
@@ -146,6 +159,9 @@ TEST(World, FlipperStepResponse) {
       100 * overshoot, settle, world.flipper_states()[0].angle_rad,
       world.flipper_states()[0].torque_Nm);
   EXPECT_LT(overshoot, 0.10);
+  // The URDF velocity limit (1.5 rad/s) holds; the motion is velocity-limited, not slow.
+  EXPECT_LT(max_rate, 1.5 * 1.02);
+  EXPECT_GT(max_rate, 1.5 * 0.9);
   EXPECT_GT(settle, 0.0);
   EXPECT_LT(settle, 0.8);
   // Holding against gravity: the flipper's weight at ~0.145 m cos(0.5) needs ~3.7 N m.
