@@ -1,5 +1,6 @@
 #include "sensors/map_source.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -38,6 +39,7 @@ MapSourceConfig read_map_source_config(const core::ConfigNode& node) {
   const core::ConfigNode acc = node.child("accumulation");
   acc.read("horizon_s", c.accumulation.horizon_s, Range::left_open(0.0, 60.0));
   acc.read("crop_radius_m", c.accumulation.crop_radius_m, Range::positive());
+  acc.read("voxel_size_m", c.accumulation.voxel_size_m, Range::closed(0.0, 1.0));
   const core::ConfigNode drift = acc.child("drift");
   OdometryDriftConfig& d = c.accumulation.drift;
   drift.read("scale_error", d.scale_error, Range::closed(-0.5, 0.5));
@@ -104,7 +106,9 @@ core::PointCloud LidarMapSource::update(const MapSourceInput& input, core::Rng& 
 // ---- lidar_accumulated ---------------------------------------------------------------------
 
 AccumulatedLidarMapSource::AccumulatedLidarMapSource(Lidar lidar, const AccumulationConfig& config)
-    : lidar_(std::move(lidar)), config_(config) {}
+    : lidar_(std::move(lidar)), config_(config) {
+  if (config_.voxel_size_m > 0.0) voxels_.reserve(1 << 17);  // a 2 s history: ~60 000 voxels
+}
 
 void AccumulatedLidarMapSource::advance_odometry(const Pose& X_WR, core::Rng& rng) {
   if (!X_WR_prev_) {
@@ -155,25 +159,44 @@ core::PointCloud AccumulatedLidarMapSource::update(const MapSourceInput& input, 
       stored.points_O.push_back(X_OR_t * scan.points_R[i]);
       stored.time_s.push_back(start + scan.time_s[i]);
     }
-    scans_.push_back(std::move(stored));
+    store(std::move(stored));
     last_stamp_s_ = scan.stamp_s;
     X_WR_scan_start_ = input.X_WR;
     X_OR_scan_start_ = X_OR_;
   }
-  // Forget scans whose newest point is older than the horizon.
-  while (!scans_.empty() &&
-         scans_.front().start_s + period < input.time_s - config_.horizon_s - kTimeEpsilon) {
-    scans_.pop_front();
-  }
+  const double expiry_s = input.time_s - config_.horizon_s - kTimeEpsilon;
   core::PointCloud cloud;
   cloud.stamp_s = last_stamp_s_.value_or(input.time_s);
   const Pose X_RO = X_OR_.inverse();
+  const double crop2 = config_.crop_radius_m * config_.crop_radius_m;
+  if (config_.voxel_size_m > 0.0) {
+    // Forget voxels whose point is older than the horizon.
+    double oldest = input.time_s;
+    for (auto it = voxels_.begin(); it != voxels_.end();) {
+      if (it->second.time_s < expiry_s) {
+        it = voxels_.erase(it);
+      } else {
+        oldest = std::min(oldest, it->second.time_s);
+        ++it;
+      }
+    }
+    cloud.points_R.reserve(voxels_.size());
+    cloud.time_s.reserve(voxels_.size());
+    for (const auto& [key, voxel] : voxels_) {
+      const Vec3 p_R = X_RO * voxel.p_O;
+      if (p_R.head<2>().squaredNorm() > crop2) continue;
+      cloud.points_R.push_back(p_R);
+      cloud.time_s.push_back(voxel.time_s - oldest);
+    }
+    return cloud;
+  }
+  // Forget scans whose newest point is older than the horizon.
+  while (!scans_.empty() && scans_.front().start_s + period < expiry_s) scans_.pop_front();
   size_t total = 0;
   for (const StoredScan& s : scans_) total += s.points_O.size();
   cloud.points_R.reserve(total);
   cloud.time_s.reserve(total);
   const double oldest = scans_.empty() ? input.time_s : scans_.front().start_s;
-  const double crop2 = config_.crop_radius_m * config_.crop_radius_m;
   for (const StoredScan& s : scans_) {
     for (size_t i = 0; i < s.points_O.size(); ++i) {
       const Vec3 p_R = X_RO * s.points_O[i];
@@ -183,6 +206,26 @@ core::PointCloud AccumulatedLidarMapSource::update(const MapSourceInput& input, 
     }
   }
   return cloud;
+}
+
+void AccumulatedLidarMapSource::store(StoredScan scan) {
+  if (config_.voxel_size_m <= 0.0) {
+    scans_.push_back(std::move(scan));
+    return;
+  }
+  // 21 bits per axis (±1 048 576 voxels: ±21 km at 0.02 m), offset to be non-negative.
+  const double inverse = 1.0 / config_.voxel_size_m;
+  constexpr int64_t kOffset = int64_t{1} << 20;
+  constexpr int64_t kMask = (int64_t{1} << 21) - 1;
+  for (size_t i = 0; i < scan.points_O.size(); ++i) {
+    const Vec3& p = scan.points_O[i];
+    uint64_t key = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int64_t index = static_cast<int64_t>(std::floor(p(k) * inverse)) + kOffset;
+      key = (key << 21) | static_cast<uint64_t>(index & kMask);
+    }
+    voxels_[key] = Voxel{p, scan.time_s[i]};  // the newest point of a voxel wins
+  }
 }
 
 std::unique_ptr<MapSource> make_map_source(const MapSourceConfig& config, const Lidar& lidar,

@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 
 #include "core/catalog.hpp"
 #include "core/config_reader.hpp"
@@ -53,6 +54,13 @@ struct AccumulationConfig {
   /// delivered, m, > 0. Default: the controller's crop radius d_max = 1.2 m plus 0.8 m of
   /// travel, so nothing it could use is lost and the cloud stays small.
   double crop_radius_m = 2.0;
+  /// > 0: fuse into voxels of this edge, m, keeping the newest point of each (a voxel expires
+  /// with its point); 0: keep every point of every scan. In [0, 1]. 0.02 m (half the
+  /// controller's cell) shrinks a 2 s os0-64 history from ~490 000 to ~52 000 points with the
+  /// same map coverage (coverage_test), but the std::unordered_map store costs about twice the
+  /// CPU per tick of the dense store (sensors_bench: ~7 vs ~3.6 ms), so it is off by default;
+  /// turn it on when the consumer's cost per point dominates.
+  double voxel_size_m = 0.0;
   OdometryDriftConfig drift;
 };
 
@@ -127,7 +135,7 @@ class AccumulatedLidarMapSource final : public MapSource {
   MapSourceType type() const override { return MapSourceType::kLidarAccumulated; }
   /// The odometry's pose of R in its frame O (equal to X_WR without drift, from the first tick).
   const core::Pose& X_OR() const { return X_OR_; }
-  /// Scans currently fused.
+  /// Scans currently fused (without voxels).
   size_t scan_count() const { return scans_.size(); }
 
  private:
@@ -137,6 +145,12 @@ class AccumulatedLidarMapSource final : public MapSource {
     std::vector<double> time_s;  // absolute, s
   };
   void advance_odometry(const core::Pose& X_WR, core::Rng& rng);
+  void store(StoredScan scan);
+
+  struct Voxel {
+    core::Vec3 p_O;
+    double time_s;  // absolute, s
+  };
 
   Lidar lidar_;
   AccumulationConfig config_;
@@ -145,7 +159,8 @@ class AccumulatedLidarMapSource final : public MapSource {
   core::Pose X_OR_ = core::Pose::Identity();
   core::Pose X_WR_scan_start_ = core::Pose::Identity();
   core::Pose X_OR_scan_start_ = core::Pose::Identity();
-  std::deque<StoredScan> scans_;
+  std::deque<StoredScan> scans_;                // voxel_size_m == 0
+  std::unordered_map<uint64_t, Voxel> voxels_;  // voxel_size_m > 0, keyed by voxel index
 };
 
 /// A source from its config. `lidar` is used by the LiDAR sources, `height_W` by the oracle

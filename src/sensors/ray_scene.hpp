@@ -49,7 +49,8 @@ class RayScene {
   RayScene& operator=(const RayScene&) = delete;
 
   /// Adds a robot link with its mesh in the link frame L; returns its index (0, 1, ... in the
-  /// order added). Its pose X_WL is set with set_robot_link_pose().
+  /// order added). Its pose X_WL is set with set_robot_link_pose(). Leave out the LiDAR's own
+  /// housing: a sensor inside a closed mesh sees only that mesh.
   int add_robot_link(const RayMesh& mesh_L, const core::Pose& X_WL = core::Pose::Identity());
   int robot_link_count() const { return static_cast<int>(links_.size()); }
   int debris_count() const { return static_cast<int>(debris_.size()); }

@@ -20,12 +20,13 @@ struct DriveResult {
   core::PointCloud accumulated;  // `lidar_accumulated` at the end
 };
 
-DriveResult drive(double duration_s, double horizon_s) {
+DriveResult drive(double duration_s, double horizon_s, double voxel_size_m) {
   RayScene scene(make_embree_device("threads=1"), testing::flat_ground(30.0));
   const int body = scene.add_robot_link(testing::body_mesh());
   const Lidar lidar(LidarConfig{}, testing::lidar_mount(kMountAboveTop));
   AccumulationConfig accumulation;
   accumulation.horizon_s = horizon_s;
+  accumulation.voxel_size_m = voxel_size_m;
   LidarMapSource single(lidar);
   AccumulatedLidarMapSource accumulated(lidar, accumulation);
   core::Rng rng(11);
@@ -44,7 +45,7 @@ DriveResult drive(double duration_s, double horizon_s) {
 }
 
 TEST(Coverage, AccumulatedLidarCoversTheControllersMapAfterTwoSeconds) {
-  const DriveResult run = drive(2.0, 2.0);
+  const DriveResult run = drive(2.0, 2.0, 0.0);
   using testing::Cells;
   const double acc_dilated = testing::map_coverage(run.accumulated, Cells::kDilated);
   const double acc_raw = testing::map_coverage(run.accumulated, Cells::kRaw);
@@ -64,9 +65,21 @@ TEST(Coverage, AccumulatedLidarCoversTheControllersMapAfterTwoSeconds) {
   EXPECT_LT(one_dilated, acc_dilated);
 }
 
+TEST(Coverage, VoxelFusionKeepsTheCoverage) {
+  // Fusing into 0.02 m voxels (a tenth of the points) must not lose map cells.
+  const DriveResult run = drive(2.0, 2.0, 0.02);
+  using testing::Cells;
+  const double dilated = testing::map_coverage(run.accumulated, Cells::kDilated);
+  const double raw = testing::map_coverage(run.accumulated, Cells::kRaw);
+  std::printf("  lidar_accumulated (2 s, 0.02 m voxels, %zu points): dilated map %.3f, raw %.3f\n",
+              run.accumulated.points_R.size(), dilated, raw);
+  EXPECT_GE(dilated, 0.90);
+  EXPECT_GE(raw, 0.85);
+}
+
 TEST(Coverage, RawCellsAreAllSeenOnceTheRobotHasDrivenPastItsShadow) {
   // 0.8 m of travel exceeds the 0.75 m-long shadow of the body: every raw cell gets a point.
-  const DriveResult run = drive(4.0, 4.0);
+  const DriveResult run = drive(4.0, 4.0, 0.0);
   const double raw = testing::map_coverage(run.accumulated, testing::Cells::kRaw);
   std::printf("  lidar_accumulated after 4 s (4 s horizon): raw cells %.3f\n", raw);
   EXPECT_GE(raw, 0.99);

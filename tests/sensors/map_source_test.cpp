@@ -88,6 +88,7 @@ TEST(AccumulatedLidarMapSource, FusesScansOfTheHorizonInTheCurrentRobotFrame) {
   AccumulationConfig config;
   config.horizon_s = 1.0;
   config.crop_radius_m = 100.0;
+  config.voxel_size_m = 0.0;  // every point of every scan
   AccumulatedLidarMapSource source(noiseless_lidar(), config);
   core::Rng rng(1);
   core::PointCloud cloud;
@@ -117,6 +118,40 @@ TEST(AccumulatedLidarMapSource, FusesScansOfTheHorizonInTheCurrentRobotFrame) {
   }
   EXPECT_GT(on_post, 100);
   EXPECT_TRUE(source.X_OR().isApprox(X_WR, 1e-9));
+}
+
+TEST(AccumulatedLidarMapSource, VoxelsKeepTheNewestPointOfEachAndExpire) {
+  auto device = make_embree_device();
+  RayScene scene(device, ground_with_post());
+  scene.commit();
+  AccumulationConfig dense, voxels;
+  dense.horizon_s = voxels.horizon_s = 1.0;
+  dense.voxel_size_m = 0.0;
+  voxels.voxel_size_m = 0.02;
+  AccumulatedLidarMapSource all(noiseless_lidar(), dense), fused(noiseless_lidar(), voxels);
+  core::Rng rng_a(1), rng_b(1);
+  core::PointCloud cloud_all, cloud_fused;
+  Pose X_WR;
+  for (int tick = 0; tick <= 40; ++tick) {
+    const double t = 0.05 * tick;
+    X_WR = core::make_pose(Vec3(0.2 * t, 0.05 * t, 0.1), 0.0, 0.0, 0.1 * t);
+    cloud_all = all.update({t, X_WR, &scene}, rng_a);
+    cloud_fused = fused.update({t, X_WR, &scene}, rng_b);
+  }
+  EXPECT_LT(cloud_fused.points_R.size() * 5, cloud_all.points_R.size());
+  EXPECT_GT(cloud_fused.points_R.size(), 5000u);
+  for (size_t i = 0; i < cloud_fused.points_R.size(); ++i) {
+    const Vec3 p_W = X_WR * cloud_fused.points_R[i];
+    const double from_post =
+        (p_W.head<2>() - Vec3(1.5, 0.6, 0).head<2>()).lpNorm<Eigen::Infinity>();
+    if (p_W.z() > 1e-3) {
+      ASSERT_LT(from_post, 0.05 + 1e-3);
+    } else {
+      ASSERT_NEAR(p_W.z(), 0.0, 1e-3);
+    }
+    // Nothing older than the horizon (1 s before t = 2 s): times count from the oldest point.
+    ASSERT_LE(cloud_fused.time_s[i], 1.0 + 1e-9);
+  }
 }
 
 TEST(AccumulatedLidarMapSource, CropsToItsRadius) {

@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -15,6 +16,7 @@
 
 #include "bullet_scene.hpp"
 #include "sensors/lidar.hpp"
+#include "sensors/map_source.hpp"
 
 namespace crawlbench::sensors {
 namespace {
@@ -191,6 +193,30 @@ BENCHMARK_CAPTURE(BM_ScanPreset, vlp16, std::string("vlp16"))->Unit(benchmark::k
 BENCHMARK_CAPTURE(BM_ScanPreset, os0_64, std::string("os0-64"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ScanPreset, os1_64, std::string("os1-64"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ScanPreset, mid360, std::string("mid360"))->Unit(benchmark::kMillisecond);
+
+// One 20 Hz control tick of lidar_accumulated with 2 s of history: a new scan every other tick
+// and the fusion of about 20 scans into R.
+void BM_AccumulatedTick(benchmark::State& state) {
+  const Lidar lidar(LidarConfig{}, world().X_RL);
+  AccumulationConfig config;
+  config.voxel_size_m = state.range(0) / 1000.0;
+  AccumulatedLidarMapSource source(lidar, config);
+  core::Rng rng(1);
+  auto pose = [](double t) {  // small back-and-forth motion: stays on the scene
+    return core::make_pose(Vec3(0.2 + 0.1 * std::sin(t), 0.1, 0.1), 0.05, -0.1, 0.3);
+  };
+  double t = 0.0;
+  for (int i = 0; i < 40; ++i, t += 0.05) source.update({t, pose(t), world().scene.get()}, rng);
+  size_t points = 0;
+  for (auto _ : state) {
+    const core::PointCloud cloud = source.update({t, pose(t), world().scene.get()}, rng);
+    points += cloud.points_R.size();
+    t += 0.05;
+  }
+  state.counters["points_per_tick"] = static_cast<double>(points) / state.iterations();
+}
+// Argument: voxel edge in mm (0: every point kept).
+BENCHMARK(BM_AccumulatedTick)->Arg(0)->Arg(20)->Unit(benchmark::kMillisecond);
 
 // Console output plus the rays/s of each run, for the ratios printed at the end.
 class RatioReporter : public benchmark::ConsoleReporter {
