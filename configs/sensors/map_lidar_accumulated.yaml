@@ -4,7 +4,7 @@ type: lidar_accumulated
 accumulation:
   horizon_s: 2.0
   crop_radius_m: 2.0     # nothing beyond is stored or delivered
-  voxel_size_m: 0.0      # 0 keeps every point; 0.02 keeps the newest per 2 cm voxel
+  voxel_size_m: 0.02     # newest point per 2 cm voxel; 0 keeps every point
   drift:                 # all zero: odometry is the simulation's true motion
     scale_error: 0.0
     position_noise_m_per_sqrt_m: 0.0

@@ -106,9 +106,7 @@ core::PointCloud LidarMapSource::update(const MapSourceInput& input, core::Rng& 
 // ---- lidar_accumulated ---------------------------------------------------------------------
 
 AccumulatedLidarMapSource::AccumulatedLidarMapSource(Lidar lidar, const AccumulationConfig& config)
-    : lidar_(std::move(lidar)), config_(config) {
-  if (config_.voxel_size_m > 0.0) voxels_.reserve(1 << 17);  // a 2 s history: ~60 000 voxels
-}
+    : lidar_(std::move(lidar)), config_(config) {}
 
 void AccumulatedLidarMapSource::advance_odometry(const Pose& X_WR, core::Rng& rng) {
   if (!X_WR_prev_) {
@@ -159,6 +157,9 @@ core::PointCloud AccumulatedLidarMapSource::update(const MapSourceInput& input, 
       stored.points_O.push_back(X_OR_t * scan.points_R[i]);
       stored.time_s.push_back(start + scan.time_s[i]);
     }
+    if (config_.voxel_size_m > 0.0) {
+      voxels_.expire(input.time_s - config_.horizon_s - kTimeEpsilon);  // once per scan
+    }
     store(std::move(stored));
     last_stamp_s_ = scan.stamp_s;
     X_WR_scan_start_ = input.X_WR;
@@ -170,23 +171,19 @@ core::PointCloud AccumulatedLidarMapSource::update(const MapSourceInput& input, 
   const Pose X_RO = X_OR_.inverse();
   const double crop2 = config_.crop_radius_m * config_.crop_radius_m;
   if (config_.voxel_size_m > 0.0) {
-    // Forget voxels whose point is older than the horizon.
+    // Voxels older than the horizon are skipped here and dropped when the next scan is stored.
     double oldest = input.time_s;
-    for (auto it = voxels_.begin(); it != voxels_.end();) {
-      if (it->second.time_s < expiry_s) {
-        it = voxels_.erase(it);
-      } else {
-        oldest = std::min(oldest, it->second.time_s);
-        ++it;
-      }
+    for (const VoxelTable::Slot& slot : voxels_.slots()) {
+      if (slot.key != 0 && slot.time_s >= expiry_s) oldest = std::min(oldest, slot.time_s);
     }
     cloud.points_R.reserve(voxels_.size());
     cloud.time_s.reserve(voxels_.size());
-    for (const auto& [key, voxel] : voxels_) {
-      const Vec3 p_R = X_RO * voxel.p_O;
+    for (const VoxelTable::Slot& slot : voxels_.slots()) {
+      if (slot.key == 0 || slot.time_s < expiry_s) continue;
+      const Vec3 p_R = X_RO * slot.p_O;
       if (p_R.head<2>().squaredNorm() > crop2) continue;
       cloud.points_R.push_back(p_R);
-      cloud.time_s.push_back(voxel.time_s - oldest);
+      cloud.time_s.push_back(slot.time_s - oldest);
     }
     return cloud;
   }
@@ -224,8 +221,64 @@ void AccumulatedLidarMapSource::store(StoredScan scan) {
       const int64_t index = static_cast<int64_t>(std::floor(p(k) * inverse)) + kOffset;
       key = (key << 21) | static_cast<uint64_t>(index & kMask);
     }
-    voxels_[key] = Voxel{p, scan.time_s[i]};  // the newest point of a voxel wins
+    voxels_.insert(key | (uint64_t{1} << 63), p, scan.time_s[i]);  // the newest point wins
   }
+}
+
+// ---- voxel table ---------------------------------------------------------------------------
+
+namespace {
+size_t slot_of(uint64_t key, int log2_capacity) {
+  return static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - log2_capacity));
+}
+}  // namespace
+
+void VoxelTable::place(std::vector<Slot>& table, const Slot& slot) const {
+  const size_t mask = table.size() - 1;
+  for (size_t i = slot_of(slot.key, log2_capacity_);; i = (i + 1) & mask) {
+    if (table[i].key == 0 || table[i].key == slot.key) {
+      table[i] = slot;
+      return;
+    }
+  }
+}
+
+void VoxelTable::insert(uint64_t key, const core::Vec3& p_O, double time_s) {
+  if (2 * (live_ + 1) > slots_.size()) {  // keep the load under 1/2: grow and rehash
+    log2_capacity_ = std::max(16, log2_capacity_ + 1);
+    spare_.assign(size_t{1} << log2_capacity_, Slot{});
+    for (const Slot& s : slots_) {
+      if (s.key != 0) place(spare_, s);
+    }
+    slots_.swap(spare_);
+  }
+  const size_t mask = slots_.size() - 1;
+  for (size_t i = slot_of(key, log2_capacity_);; i = (i + 1) & mask) {
+    if (slots_[i].key == key) {
+      slots_[i].p_O = p_O;
+      slots_[i].time_s = time_s;
+      return;
+    }
+    if (slots_[i].key == 0) {
+      slots_[i] = Slot{key, p_O, time_s};
+      ++live_;
+      return;
+    }
+  }
+}
+
+void VoxelTable::expire(double expiry_s) {
+  if (slots_.empty()) return;
+  // Linear probing cannot simply empty a slot (it would cut probe chains): rebuild instead.
+  spare_.assign(slots_.size(), Slot{});
+  live_ = 0;
+  for (const Slot& s : slots_) {
+    if (s.key != 0 && s.time_s >= expiry_s) {
+      place(spare_, s);
+      ++live_;
+    }
+  }
+  slots_.swap(spare_);
 }
 
 std::unique_ptr<MapSource> make_map_source(const MapSourceConfig& config, const Lidar& lidar,

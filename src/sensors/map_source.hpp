@@ -13,7 +13,6 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <unordered_map>
 
 #include "core/catalog.hpp"
 #include "core/config_reader.hpp"
@@ -55,12 +54,10 @@ struct AccumulationConfig {
   /// travel, so nothing it could use is lost and the cloud stays small.
   double crop_radius_m = 2.0;
   /// > 0: fuse into voxels of this edge, m, keeping the newest point of each (a voxel expires
-  /// with its point); 0: keep every point of every scan. In [0, 1]. 0.02 m (half the
-  /// controller's cell) shrinks a 2 s os0-64 history from ~490 000 to ~52 000 points with the
-  /// same map coverage (coverage_test), but the std::unordered_map store costs about twice the
-  /// CPU per tick of the dense store (sensors_bench: ~7 vs ~3.6 ms), so it is off by default;
-  /// turn it on when the consumer's cost per point dominates.
-  double voxel_size_m = 0.0;
+  /// with its point); 0: keep every point of every scan. In [0, 1]. Default 0.02 m, half the
+  /// controller's cell: a 2 s os0-64 history shrinks from ~490 000 to ~52 000 points with the
+  /// same map coverage (coverage_test) at the same cost per tick (sensors_bench).
+  double voxel_size_m = 0.02;
   OdometryDriftConfig drift;
 };
 
@@ -125,6 +122,29 @@ class LidarMapSource final : public MapSource {
   core::PointCloud cloud_;
 };
 
+/// Voxels of lidar_accumulated: an open-addressing hash table (linear probing) from a voxel's
+/// index to the newest point in it, in frame O. Expiry rebuilds the table from the survivors.
+class VoxelTable {
+ public:
+  struct Slot {
+    uint64_t key = 0;  ///< 0: empty; otherwise the packed voxel index with bit 63 set
+    core::Vec3 p_O = core::Vec3::Zero();
+    double time_s = 0.0;  ///< absolute, s
+  };
+  /// Stores the point as its voxel's newest.
+  void insert(uint64_t key, const core::Vec3& p_O, double time_s);
+  /// Drops the points older than expiry_s.
+  void expire(double expiry_s);
+  const std::vector<Slot>& slots() const { return slots_; }
+  size_t size() const { return live_; }
+
+ private:
+  void place(std::vector<Slot>& table, const Slot& slot) const;
+  std::vector<Slot> slots_, spare_;
+  size_t live_ = 0;
+  int log2_capacity_ = 0;
+};
+
 /// Scans of the last horizon_s seconds, each placed in an odometry frame O by the odometry pose
 /// at its points' times and re-expressed in R with the odometry pose now. With no drift the
 /// odometry is the simulation's true motion, so the fused cloud is exact up to sensor noise.
@@ -147,11 +167,6 @@ class AccumulatedLidarMapSource final : public MapSource {
   void advance_odometry(const core::Pose& X_WR, core::Rng& rng);
   void store(StoredScan scan);
 
-  struct Voxel {
-    core::Vec3 p_O;
-    double time_s;  // absolute, s
-  };
-
   Lidar lidar_;
   AccumulationConfig config_;
   std::optional<double> last_stamp_s_;
@@ -159,8 +174,8 @@ class AccumulatedLidarMapSource final : public MapSource {
   core::Pose X_OR_ = core::Pose::Identity();
   core::Pose X_WR_scan_start_ = core::Pose::Identity();
   core::Pose X_OR_scan_start_ = core::Pose::Identity();
-  std::deque<StoredScan> scans_;                // voxel_size_m == 0
-  std::unordered_map<uint64_t, Voxel> voxels_;  // voxel_size_m > 0, keyed by voxel index
+  std::deque<StoredScan> scans_;  // voxel_size_m == 0
+  VoxelTable voxels_;             // voxel_size_m > 0
 };
 
 /// A source from its config. `lidar` is used by the LiDAR sources, `height_W` by the oracle

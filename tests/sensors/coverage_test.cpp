@@ -66,8 +66,8 @@ TEST(Coverage, AccumulatedLidarCoversTheControllersMapAfterTwoSeconds) {
 }
 
 TEST(Coverage, VoxelFusionKeepsTheCoverage) {
-  // Fusing into 0.02 m voxels (a tenth of the points) must not lose map cells.
-  const DriveResult run = drive(2.0, 2.0, 0.02);
+  // The default fusion into 0.02 m voxels (a tenth of the points) must not lose map cells.
+  const DriveResult run = drive(2.0, 2.0, AccumulationConfig{}.voxel_size_m);
   using testing::Cells;
   const double dilated = testing::map_coverage(run.accumulated, Cells::kDilated);
   const double raw = testing::map_coverage(run.accumulated, Cells::kRaw);

@@ -154,6 +154,28 @@ TEST(AccumulatedLidarMapSource, VoxelsKeepTheNewestPointOfEachAndExpire) {
   }
 }
 
+TEST(VoxelTable, NewestPointWinsGrowsAndExpires) {
+  VoxelTable table;
+  const uint64_t kSet = uint64_t{1} << 63;
+  table.insert(kSet | 5, Vec3(1, 0, 0), 1.0);
+  table.insert(kSet | 5, Vec3(2, 0, 0), 2.0);
+  EXPECT_EQ(table.size(), 1u);
+  for (uint64_t k = 0; k < 100000; ++k) table.insert(kSet | (1000 + k), Vec3(0, 0, k), 3.0 + k);
+  EXPECT_EQ(table.size(), 100001u);
+  table.expire(3.0 + 50000);
+  EXPECT_EQ(table.size(), 50000u);
+  size_t live = 0;
+  for (const auto& slot : table.slots()) {
+    if (slot.key == 0) continue;
+    ++live;
+    ASSERT_GE(slot.time_s, 3.0 + 50000);
+    ASSERT_EQ(slot.p_O.z(), slot.time_s - 3.0);  // each key kept its own point
+  }
+  EXPECT_EQ(live, 50000u);
+  table.insert(kSet | 5, Vec3(3, 0, 0), 1e9);  // re-inserting after a rebuild still finds room
+  EXPECT_EQ(table.size(), 50001u);
+}
+
 TEST(AccumulatedLidarMapSource, CropsToItsRadius) {
   auto device = make_embree_device();
   RayScene scene(device, ground_with_post());
