@@ -53,6 +53,11 @@ struct AccumulationConfig {
   /// delivered, m, > 0. Default: the controller's crop radius d_max = 1.2 m plus 0.8 m of
   /// travel, so nothing it could use is lost and the cloud stays small.
   double crop_radius_m = 2.0;
+  /// > 0: fuse into voxels of this edge, m, keeping the newest point of each (a voxel expires
+  /// with its point); 0: keep every point of every scan. In [0, 1]. Default 0.02 m, half the
+  /// controller's cell: a 2 s os0-64 history shrinks from ~490 000 to ~52 000 points with the
+  /// same map coverage (coverage_test) at the same cost per tick (sensors_bench).
+  double voxel_size_m = 0.02;
   OdometryDriftConfig drift;
 };
 
@@ -117,6 +122,29 @@ class LidarMapSource final : public MapSource {
   core::PointCloud cloud_;
 };
 
+/// Voxels of lidar_accumulated: an open-addressing hash table (linear probing) from a voxel's
+/// index to the newest point in it, in frame O. Expiry rebuilds the table from the survivors.
+class VoxelTable {
+ public:
+  struct Slot {
+    uint64_t key = 0;  ///< 0: empty; otherwise the packed voxel index with bit 63 set
+    core::Vec3 p_O = core::Vec3::Zero();
+    double time_s = 0.0;  ///< absolute, s
+  };
+  /// Stores the point as its voxel's newest.
+  void insert(uint64_t key, const core::Vec3& p_O, double time_s);
+  /// Drops the points older than expiry_s.
+  void expire(double expiry_s);
+  const std::vector<Slot>& slots() const { return slots_; }
+  size_t size() const { return live_; }
+
+ private:
+  void place(std::vector<Slot>& table, const Slot& slot) const;
+  std::vector<Slot> slots_, spare_;
+  size_t live_ = 0;
+  int log2_capacity_ = 0;
+};
+
 /// Scans of the last horizon_s seconds, each placed in an odometry frame O by the odometry pose
 /// at its points' times and re-expressed in R with the odometry pose now. With no drift the
 /// odometry is the simulation's true motion, so the fused cloud is exact up to sensor noise.
@@ -127,7 +155,7 @@ class AccumulatedLidarMapSource final : public MapSource {
   MapSourceType type() const override { return MapSourceType::kLidarAccumulated; }
   /// The odometry's pose of R in its frame O (equal to X_WR without drift, from the first tick).
   const core::Pose& X_OR() const { return X_OR_; }
-  /// Scans currently fused.
+  /// Scans currently fused (without voxels).
   size_t scan_count() const { return scans_.size(); }
 
  private:
@@ -137,6 +165,7 @@ class AccumulatedLidarMapSource final : public MapSource {
     std::vector<double> time_s;  // absolute, s
   };
   void advance_odometry(const core::Pose& X_WR, core::Rng& rng);
+  void store(StoredScan scan);
 
   Lidar lidar_;
   AccumulationConfig config_;
@@ -145,7 +174,8 @@ class AccumulatedLidarMapSource final : public MapSource {
   core::Pose X_OR_ = core::Pose::Identity();
   core::Pose X_WR_scan_start_ = core::Pose::Identity();
   core::Pose X_OR_scan_start_ = core::Pose::Identity();
-  std::deque<StoredScan> scans_;
+  std::deque<StoredScan> scans_;  // voxel_size_m == 0
+  VoxelTable voxels_;             // voxel_size_m > 0
 };
 
 /// A source from its config. `lidar` is used by the LiDAR sources, `height_W` by the oracle
