@@ -2,13 +2,15 @@
 
 #include "control/controller_factory.hpp"
 #include "sensors/catalog.hpp"
+#include "sim/catalog.hpp"
 #include "terrain/terrain_spec.hpp"
 
 namespace crawlbench::app {
 
 core::Catalog full_catalog() {
   core::Catalog catalog;
-  for (const core::Catalog& layer : {terrain::catalog(), sensors::catalog(), control::catalog()}) {
+  for (const core::Catalog& layer :
+       {terrain::catalog(), sim::catalog(), sensors::catalog(), control::catalog()}) {
     catalog.insert(catalog.end(), layer.begin(), layer.end());
   }
   return catalog;

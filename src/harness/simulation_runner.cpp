@@ -13,6 +13,7 @@
 #include "sensors/lidar_config.hpp"
 #include "sensors/map_source.hpp"
 #include "sensors/ray_scene.hpp"
+#include "sensors/sensors_config.hpp"
 #include "sim/physics_config.hpp"
 #include "sim/world.hpp"
 #include "terrain/height_oracle.hpp"
@@ -32,7 +33,7 @@ struct TrialSetup {
   RobotChoice robot;
   terrain::TerrainSpec terrain;
   sim::PhysicsConfig physics;
-  std::string controller_type = "kanazawa2025";        ///< `controller: NAME`: defaults
+  std::string controller_type = "kanazawa2025";         ///< `controller: NAME`: defaults
   std::optional<control::ControllerConfig> controller;  ///< `controller: {type: ..., ...}`
   control::CommandParams command = control::ConstantCommandParams{};
   sensors::MapSourceConfig map_source;
@@ -72,12 +73,23 @@ TrialSetup read_setup(const core::ConfigNode& root) {
     }
   }
   if (root.has("command")) setup.command = control::read_command_params(root.child("command"));
-  if (root.has("map_source")) {
-    setup.map_source = sensors::read_map_source_config(root.child("map_source"));
+  // `sensor:` holds the LiDAR, the IMU and optionally the map source; a top-level
+  // `map_source:` (a name or a block) overrides the latter, so suites can sweep it alone.
+  const sensors::SensorsConfig sensors_config = sensors::read_sensors_config(root.child("sensor"));
+  setup.lidar = sensors_config.lidar;
+  setup.imu = sensors_config.imu;
+  setup.map_source = sensors_config.map_source;
+  const core::ConfigNode map_source = root.child("map_source");
+  if (map_source.is_scalar()) {
+    std::string name;
+    root.read_choice("map_source", name, sensors::map_source_names());
+    for (auto type : {sensors::MapSourceType::kOracle, sensors::MapSourceType::kLidar,
+                      sensors::MapSourceType::kLidarAccumulated}) {
+      if (sensors::map_source_name(type) == name) setup.map_source.type = type;
+    }
+  } else if (map_source.exists()) {
+    setup.map_source = sensors::read_map_source_config(map_source);
   }
-  const core::ConfigNode sensor = root.child("sensor");
-  if (sensor.has("lidar")) setup.lidar = sensors::read_lidar_config(sensor.child("lidar"));
-  if (sensor.has("imu")) setup.imu = sensors::read_imu_config(sensor.child("imu"));
   return setup;
 }
 
@@ -109,29 +121,31 @@ robot::RobotModel scaled_model(const robot::RobotModel& model, double mass_scale
 
 /// Height of the robot's origin above the ground for a start pose: the highest terrain under
 /// the body's footprint plus the pulley radius, plus a few millimetres to settle without a drop.
-double start_height(const terrain::HeightOracle& oracle, const robot::RobotModel& model,
-                    double x, double y, double yaw) {
+double start_height(const terrain::HeightOracle& oracle, const robot::RobotModel& model, double x,
+                    double y, double yaw) {
   const auto& k = model.config.kinematics;
   double ground = -std::numeric_limits<double>::infinity();
   const core::Mat3 R = core::rot_z(yaw);
   for (int i = -4; i <= 4; ++i) {
     for (int j = -4; j <= 4; ++j) {
-      const core::Vec3 p = core::Vec3(x, y, 0) +
-                           R * core::Vec3(i / 8.0 * k.l_b_m, j / 8.0 * k.w_b_m, 0.0);
+      const core::Vec3 p =
+          core::Vec3(x, y, 0) + R * core::Vec3(i / 8.0 * k.l_b_m, j / 8.0 * k.w_b_m, 0.0);
       ground = std::max(ground, oracle.height_at(p.x(), p.y()));
     }
   }
   if (!std::isfinite(ground)) {
-    throw core::InputError("the start position (" + std::to_string(x) + ", " +
-                           std::to_string(y) + ") is not over the terrain");
+    throw core::InputError("the start position (" + std::to_string(x) + ", " + std::to_string(y) +
+                           ") is not over the terrain");
   }
   return ground + k.r_p_m + 0.003;
 }
 
 /// The robot's links as meshes for the ray scene (in link frames), so the robot occludes itself.
+/// The LiDAR's own housing is left out (empty mesh): the sensor sits inside it.
 std::vector<sensors::RayMesh> link_meshes(const robot::RobotModel& model) {
   std::vector<sensors::RayMesh> meshes(model.links.size());
   for (size_t i = 0; i < model.links.size(); ++i) {
+    if (static_cast<int>(i) == model.lidar_link) continue;
     for (const robot::CollisionShape& shape : model.links[i].collisions) {
       const uint32_t offset = static_cast<uint32_t>(meshes[i].vertices.size());
       meshes[i].vertices.insert(meshes[i].vertices.end(), shape.vertices_L.begin(),
@@ -220,12 +234,13 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
 
   std::shared_ptr<const robot::RobotModel> shared_model = robot_model(setup.robot.file);
   std::optional<robot::RobotModel> own_model;
-  if (setup.robot.mass_scale != 1.0) own_model = scaled_model(*shared_model, setup.robot.mass_scale);
+  if (setup.robot.mass_scale != 1.0)
+    own_model = scaled_model(*shared_model, setup.robot.mass_scale);
   const robot::RobotModel& model = own_model ? *own_model : *shared_model;
 
   const StartPose& start = trial.start;
-  const double z = start.z_m ? *start.z_m
-                             : start_height(oracle, model, start.x_m, start.y_m, start.yaw_rad);
+  const double z =
+      start.z_m ? *start.z_m : start_height(oracle, model, start.x_m, start.y_m, start.yaw_rad);
   const core::Pose X_WR_start =
       core::make_pose(core::Vec3(start.x_m, start.y_m, z), 0.0, 0.0, start.yaw_rad);
 
@@ -233,13 +248,19 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
 
   // The ray scene is built only for LiDAR map sources: the oracle needs no rays.
   std::unique_ptr<sensors::RayScene> scene;
+  std::vector<int> scene_links;  // robot link index of each scene link, in the order added
   const std::vector<double> zero_joints(model.joints.size(), 0.0);
   const std::vector<core::Pose> X_RL_all = model.link_poses_root(zero_joints);
   const core::Pose X_RL =
       model.lidar_link >= 0 ? X_RL_all[model.lidar_link] : core::Pose::Identity();
   if (setup.map_source.type != sensors::MapSourceType::kOracle) {
     scene = std::make_unique<sensors::RayScene>(device_, mesh);
-    for (const sensors::RayMesh& link_mesh : link_meshes(model)) scene->add_robot_link(link_mesh);
+    const std::vector<sensors::RayMesh> meshes = link_meshes(model);
+    for (size_t i = 0; i < meshes.size(); ++i) {
+      if (meshes[i].triangles.empty()) continue;
+      scene_links.push_back(static_cast<int>(i));
+      scene->add_robot_link(meshes[i]);
+    }
   }
   const sensors::Lidar lidar(setup.lidar, X_RL);
   std::unique_ptr<sensors::MapSource> map_source = sensors::make_map_source(
@@ -279,9 +300,13 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
       const double t = world.time_s();
       const core::Pose X_WR = world.X_WR();
       if (scene) {
-        scene->set_robot_link_poses(world.link_poses_W());
+        const std::vector<core::Pose> X_WL = world.link_poses_W();
+        for (size_t i = 0; i < scene_links.size(); ++i) {
+          scene->set_robot_link_pose(static_cast<int>(i), X_WL[scene_links[i]]);
+        }
         const std::vector<core::Pose> pieces = world.loose_piece_poses_W();
-        for (size_t i = 0; i < pieces.size(); ++i) scene->set_debris_pose(static_cast<int>(i), pieces[i]);
+        for (size_t i = 0; i < pieces.size(); ++i)
+          scene->set_debris_pose(static_cast<int>(i), pieces[i]);
         scene->commit();
       }
       const core::PointCloud cloud = map_source->update({t, X_WR, scene.get()}, map_rng);
