@@ -10,8 +10,7 @@ target_link_libraries(crawlbench_harness_testing PUBLIC crawlbench::harness
                       PRIVATE crawlbench_options)
 target_include_directories(crawlbench_harness_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-# The run command is compiled in here (src/app wires it into the crawlbench binary).
+# The run and merge commands as the binary has them, driven with the synthetic runner.
 crawlbench_test(harness_batch_test LABEL integration
-  SOURCES batch_test.cpp ${PROJECT_SOURCE_DIR}/src/app/run_command.cpp
-          ${PROJECT_SOURCE_DIR}/src/app/merge_command.cpp
-  DEPS crawlbench_harness_testing CLI11::CLI11)
+  SOURCES batch_test.cpp
+  DEPS crawlbench_harness_testing crawlbench::app_commands)
