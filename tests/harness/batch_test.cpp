@@ -175,7 +175,10 @@ TEST_F(Batch, ARunnerThatRefusesTheSuiteLeavesNoOutputFolder) {
   o.output_dir = dir_ / "refused";
   o.progress = ProgressMode::kQuiet;
   std::ostringstream out, err;
-  EXPECT_THROW(run_suite(o, app::default_runner_factory(), out, err), core::InputError);
+  const RunnerFactory refusing = [](const SuiteSpec& s) -> std::unique_ptr<TrialRunner> {
+    throw core::InputError("this runner cannot run suite '" + s.name + "'");
+  };
+  EXPECT_THROW(run_suite(o, refusing, out, err), core::InputError);
   EXPECT_FALSE(fs::exists(dir_ / "refused"));
 }
 
