@@ -44,7 +44,9 @@ void BM_Steps(benchmark::State& state) {
   state.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["contacts"] = contacts / static_cast<double>(state.iterations());
-  state.SetLabel(std::string(terrain == kFlat ? "flat" : terrain == kStep ? "step" : "rubble") +
+  state.SetLabel(std::string(terrain == kFlat   ? "flat"
+                             : terrain == kStep ? "step"
+                                                : "rubble") +
                  (belt_model ? " belts" : " bare") + (driving ? " driving" : " still") +
                  " iter=" + std::to_string(iterations));
 }
