@@ -119,25 +119,30 @@ robot::RobotModel scaled_model(const robot::RobotModel& model, double mass_scale
   return scaled;
 }
 
-/// Height of the robot's origin above the ground for a start pose: the highest terrain under
-/// the body's footprint plus the pulley radius, plus a few millimetres to settle without a drop.
-double start_height(const terrain::HeightOracle& oracle, const robot::RobotModel& model, double x,
-                    double y, double yaw) {
-  const auto& k = model.config.kinematics;
-  double ground = -std::numeric_limits<double>::infinity();
-  const core::Mat3 R = core::rot_z(yaw);
-  for (int i = -4; i <= 4; ++i) {
-    for (int j = -4; j <= 4; ++j) {
-      const core::Vec3 p =
-          core::Vec3(x, y, 0) + R * core::Vec3(i / 8.0 * k.l_b_m, j / 8.0 * k.w_b_m, 0.0);
-      ground = std::max(ground, oracle.height_at(p.x(), p.y()));
+/// Height of the robot's origin for a start pose at (x, y, yaw) with the joints at zero: the
+/// lowest height at which no vertex of any collision shape is below the terrain under it, plus
+/// a few millimetres so the robot settles without a drop. Taking every vertex (flipper tips
+/// included) means a start next to an obstacle puts the robot on it, never inside it.
+double start_height(const terrain::HeightOracle& oracle, const robot::RobotModel& model,
+                    const std::vector<core::Pose>& X_RL, double x, double y, double yaw) {
+  constexpr double kSettleGap_m = 0.004;
+  const core::Mat3 R_WR = core::rot_z(yaw);
+  double z = -std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < model.links.size(); ++i) {
+    for (const robot::CollisionShape& shape : model.links[i].collisions) {
+      for (const core::Vec3& p_L : shape.vertices_L) {
+        const core::Vec3 p_R = X_RL[i] * p_L;
+        const core::Vec3 offset_W = R_WR * p_R;
+        const double ground = oracle.height_at(x + offset_W.x(), y + offset_W.y());
+        if (std::isfinite(ground)) z = std::max(z, ground - offset_W.z());
+      }
     }
   }
-  if (!std::isfinite(ground)) {
+  if (!std::isfinite(z)) {
     throw core::InputError("the start position (" + std::to_string(x) + ", " + std::to_string(y) +
                            ") is not over the terrain");
   }
-  return ground + k.r_p_m + 0.003;
+  return z + kSettleGap_m;
 }
 
 /// The robot's links as meshes for the ray scene (in link frames), so the robot occludes itself.
@@ -238,9 +243,12 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
     own_model = scaled_model(*shared_model, setup.robot.mass_scale);
   const robot::RobotModel& model = own_model ? *own_model : *shared_model;
 
+  const std::vector<double> zero_joints(model.joints.size(), 0.0);
+  const std::vector<core::Pose> X_RL_all = model.link_poses_root(zero_joints);
   const StartPose& start = trial.start;
-  const double z =
-      start.z_m ? *start.z_m : start_height(oracle, model, start.x_m, start.y_m, start.yaw_rad);
+  const double z = start.z_m
+                       ? *start.z_m
+                       : start_height(oracle, model, X_RL_all, start.x_m, start.y_m, start.yaw_rad);
   const core::Pose X_WR_start =
       core::make_pose(core::Vec3(start.x_m, start.y_m, z), 0.0, 0.0, start.yaw_rad);
 
@@ -249,8 +257,6 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
   // The ray scene is built only for LiDAR map sources: the oracle needs no rays.
   std::unique_ptr<sensors::RayScene> scene;
   std::vector<int> scene_links;  // robot link index of each scene link, in the order added
-  const std::vector<double> zero_joints(model.joints.size(), 0.0);
-  const std::vector<core::Pose> X_RL_all = model.link_poses_root(zero_joints);
   const core::Pose X_RL =
       model.lidar_link >= 0 ? X_RL_all[model.lidar_link] : core::Pose::Identity();
   if (setup.map_source.type != sensors::MapSourceType::kOracle) {
