@@ -235,10 +235,19 @@ struct Reader {
   }
 
  public:
+  /// A block that names another `type:` (a pure_pursuit command over a constant one) is a
+  /// different thing: it replaces the block instead of inheriting keys that do not apply.
+  static bool changes_type(const YAML::Node& base, const YAML::Node& over) {
+    const YAML::Node base_type = base["type"];
+    const YAML::Node over_type = over["type"];
+    return base_type && over_type && base_type.IsScalar() && over_type.IsScalar() &&
+           base_type.Scalar() != over_type.Scalar();
+  }
+
   static YAML::Node deep_merge(const YAML::Node& base, const YAML::Node& over) {
     if (!over.IsDefined() || over.IsNull()) return deep_copy(base);
     if (!base.IsDefined() || !base.IsMap() || !over.IsMap() || is_distribution(over) ||
-        is_distribution(base)) {
+        is_distribution(base) || changes_type(base, over)) {
       return deep_copy(over);
     }
     YAML::Node out = deep_copy(base);

@@ -110,6 +110,28 @@ scenarios:
   EXPECT_EQ(make_trial(s, refs[1]).scenario_hash, t.scenario_hash);
 }
 
+TEST_F(SuiteFiles, ABlockOfAnotherTypeReplacesTheSuitesInsteadOfMerging) {
+  write("suites/defaults.yaml", kDefaults);
+  const fs::path suite = write("suites/main.yaml", R"(name: demo
+include: defaults.yaml
+command: {type: constant, v_mps: 0.2}
+scenarios:
+  - {name: same_type, terrain: {type: flat}, trials: 1, command: {omega_radps: 0.1}}
+  - name: other_type
+    terrain: {type: flat}
+    trials: 1
+    command: {type: pure_pursuit, waypoints_m: [[5, 0]]}
+)");
+  const SuiteSpec s = read_suite_file(suite);
+  const std::vector<TrialRef> refs = expand_trials(s, {});
+  const YAML::Node same = make_trial(s, refs[0]).resolved["command"];
+  EXPECT_EQ(same["v_mps"].as<double>(), 0.2) << "same type: keys merge";
+  EXPECT_EQ(same["omega_radps"].as<double>(), 0.1);
+  const YAML::Node other = make_trial(s, refs[1]).resolved["command"];
+  EXPECT_EQ(other["type"].as<std::string>(), "pure_pursuit");
+  EXPECT_FALSE(other["v_mps"]) << "another type: the suite's keys do not leak in";
+}
+
 TEST_F(SuiteFiles, SelectionFilterTrialsAndShards) {
   write("suites/defaults.yaml", kDefaults);
   const fs::path suite = write("suites/main.yaml", R"(name: demo
