@@ -68,22 +68,6 @@ std::vector<core::Vec3> support_hull(std::vector<core::Vec3> points) {
 
 }  // namespace
 
-const char* to_string(RobotPart part) {
-  switch (part) {
-    case RobotPart::kMainBelt:
-      return "main_belt";
-    case RobotPart::kFlipperBelt:
-      return "flipper_belt";
-    case RobotPart::kHull:
-      return "hull";
-    case RobotPart::kSensor:
-      return "sensor";
-    case RobotPart::kFlipperSide:
-      return "flipper_side";
-  }
-  return "?";
-}
-
 const char* to_string(Outcome outcome) {
   switch (outcome) {
     case Outcome::kSuccess:

@@ -13,18 +13,11 @@
 
 #include "core/config_reader.hpp"
 #include "core/frames.hpp"
+#include "core/robot_part.hpp"
 
 namespace crawlbench::harness {
 
-/// Which part of the robot a contact touches. The simulator labels every contact point.
-enum class RobotPart {
-  kMainBelt,     ///< the running surface of a main (body) track
-  kFlipperBelt,  ///< the running surface of a flipper track
-  kHull,         ///< chassis / body box: anything that is not a belt, a flipper or a sensor
-  kSensor,       ///< the LiDAR or another sensor housing
-  kFlipperSide,  ///< a flipper's side plate or tip, not its belt
-};
-const char* to_string(RobotPart part);
+using core::RobotPart;  ///< which part of the robot a contact touches; the simulator labels each
 
 /// One contact point between the robot and the terrain (or loose pieces) in one step.
 struct ContactSample {

@@ -93,22 +93,6 @@ TrialSetup read_setup(const core::ConfigNode& root) {
   return setup;
 }
 
-harness::RobotPart to_harness_part(sim::RobotPart part) {
-  switch (part) {
-    case sim::RobotPart::kMainBelt:
-      return harness::RobotPart::kMainBelt;
-    case sim::RobotPart::kFlipperBelt:
-      return harness::RobotPart::kFlipperBelt;
-    case sim::RobotPart::kChassis:
-      return harness::RobotPart::kHull;
-    case sim::RobotPart::kSensor:
-      return harness::RobotPart::kSensor;
-    case sim::RobotPart::kFlipperSide:
-      return harness::RobotPart::kFlipperSide;
-  }
-  return harness::RobotPart::kHull;
-}
-
 /// A copy of `model` with every mass and inertia scaled (a heavier or lighter payload).
 robot::RobotModel scaled_model(const robot::RobotModel& model, double mass_scale) {
   robot::RobotModel scaled = model;
@@ -355,8 +339,7 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
         sample.mode = mode;
         sample.contacts.clear();
         for (const sim::Contact& c : world.contacts()) {
-          sample.contacts.push_back(
-              {to_harness_part(c.part), c.flipper, c.p_W, c.n_W, c.normal_impulse_Ns});
+          sample.contacts.push_back({c.part, c.flipper, c.p_W, c.n_W, c.normal_impulse_Ns});
         }
         observer.observe(sample);
       }

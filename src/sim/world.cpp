@@ -58,22 +58,6 @@ constexpr double kSideFaceCos = 0.7;
 
 }  // namespace
 
-const char* to_string(RobotPart part) {
-  switch (part) {
-    case RobotPart::kMainBelt:
-      return "main_belt";
-    case RobotPart::kFlipperBelt:
-      return "flipper_belt";
-    case RobotPart::kChassis:
-      return "chassis";
-    case RobotPart::kSensor:
-      return "sensor";
-    case RobotPart::kFlipperSide:
-      return "flipper_side";
-  }
-  return "?";
-}
-
 /// One child shape of a robot body's compound: where it came from and what it is.
 struct ChildInfo {
   int link = -1;
@@ -684,7 +668,7 @@ void World::Impl::collect_contacts() {
           btVector3 axis_W = body.body->getWorldTransform().getBasis() * info.axis_P;
           bool side = std::abs(axis_W.dot(n_out)) >= kSideFaceCos;
           if (info.main_belt) {
-            c.part = side ? RobotPart::kChassis : RobotPart::kMainBelt;
+            c.part = side ? RobotPart::kHull : RobotPart::kMainBelt;
           } else {
             c.part = side ? RobotPart::kFlipperSide : RobotPart::kFlipperBelt;
           }
@@ -693,7 +677,7 @@ void World::Impl::collect_contacts() {
         } else if (info.flipper >= 0) {
           c.part = RobotPart::kFlipperSide;
         } else {
-          c.part = RobotPart::kChassis;
+          c.part = RobotPart::kHull;
         }
       }
       c.p_W = to_eigen(robot0 ? cp.getPositionWorldOnB() : cp.getPositionWorldOnA());

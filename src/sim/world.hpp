@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/frames.hpp"
+#include "core/robot_part.hpp"
 #include "robot/robot_model.hpp"
 #include "sim/physics_config.hpp"
 #include "terrain/terrain_mesh.hpp"
@@ -26,19 +27,11 @@ class DivergenceError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Which part of the robot touches the terrain.
-enum class RobotPart {
-  kMainBelt,     ///< the running surface of a body track (incl. the arcs round its pulleys)
-  kFlipperBelt,  ///< the running surface of a flipper (its whole length and both arcs)
-  kChassis,      ///< the body hull, or the side face of a body track
-  kSensor,       ///< a link listed in robot.yaml sensor_links
-  kFlipperSide,  ///< the side face (side plate) of a flipper
-};
-const char* to_string(RobotPart part);
+using core::RobotPart;  ///< which part of the robot touches the terrain
 
 /// One robot-terrain (or robot-debris) contact point after a step.
 struct Contact {
-  RobotPart part = RobotPart::kChassis;
+  RobotPart part = RobotPart::kHull;
   int link = -1;                         ///< index into RobotModel::links
   int flipper = -1;                      ///< 0..3 (LF, LB, RF, RB) for flipper parts, else -1
   core::Vec3 p_W = core::Vec3::Zero();   ///< the contact point on the terrain, W

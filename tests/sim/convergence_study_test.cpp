@@ -76,7 +76,7 @@ Metrics measure(double dt) {
     while (w.time_s() < 8.0) {
       w.step();
       bool chassis = false;
-      for (const auto& c : w.contacts()) chassis |= c.part == RobotPart::kChassis;
+      for (const auto& c : w.contacts()) chassis |= c.part == RobotPart::kHull;
       if (chassis) m.chassis_contact_s += dt;
     }
   }
