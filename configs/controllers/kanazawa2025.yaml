@@ -43,7 +43,8 @@ pose_control:              # Table 1 "Controller" and Section 5
   search_length_step_m: 0.02  # Algorithm 1, m, > 0
   traverse_roll_gain: 0.5  # φ' = 0.5·φ (§4.3.2.1), in [0, 1]
   search_upper_bound_deg: 70  # Algorithm 1 line 3's cap, deg, in (0, 90]
-  search_min_length_m: 0.15   # deviation: skip l' below this (paper: r_p; 0 = paper), m, >= 0
+  search_min_length_m: 0.12   # deviation: skip l' below this (paper: r_p; 0 = paper), m, >= 0;
+                              # above 0.12 a rear flipper hooks a step edge (kanazawa_params.hpp)
   contact_tolerance_m: 0.005  # deviation: contact when within this above h_med, m, in [0, 0.1]
   gradient_half_span_m: 0.04  # not in the paper: span of the h_ref gradient, m, in (0, 1]
   smooth_in_traversing: true  # deviation: Eqs. 22-23 in traversing mode too

@@ -53,8 +53,13 @@ struct PoseControlParams {
   /// Deviation: Algorithm 1 searches l' from l_f down to max(r_p, this), m, >= 0. The paper
   /// searches down to r_p; when the target pose puts a joint inside the dilated terrain (the
   /// smoothed reference cuts stair corners) every angle then "touches" and the flipper jumps
-  /// to its upper bound (DESIGN.md, prototype). 0 keeps the paper's r_p.
-  double search_min_length_m = 0.15;
+  /// to its upper bound (DESIGN.md, prototype). 0 keeps the paper's r_p. 0.12 m, not more:
+  /// the root of a rear flipper must see a step's top edge as the joint nears it, or the
+  /// flipper stays at -70° behind the riser and hooks the edge. At 0.15 m (l' down to 0.17)
+  /// the 0.30 m step stalled on top for 8 s at mu = 0.8 and 1.0, each rear flipper pressed on
+  /// the corner with ~100 N; at 0.12 m (down to 0.13) and below the flippers lift over the
+  /// edge and the 0.20/0.30/0.40 m steps are climbed at mu = 0.8-1.5 (configs/suites/paper.yaml).
+  double search_min_length_m = 0.12;
   /// Deviation: a search point touches when it is at most this far above h_med, m, >= 0.
   /// Without it, flat ground sits exactly at the contact test and the result flips between
   /// 0° and −5° with millimetres of map noise.

@@ -12,4 +12,4 @@ target_include_directories(crawlbench_harness_testing PUBLIC ${CMAKE_CURRENT_SOU
 # The run command is compiled in here (src/app wires it into the crawlbench binary).
 crawlbench_test(harness_batch_test LABEL integration
   SOURCES batch_test.cpp ${PROJECT_SOURCE_DIR}/src/app/run_command.cpp
-  DEPS crawlbench_harness_testing CLI11::CLI11)
+  DEPS crawlbench_harness_testing crawlbench::simulation_runner CLI11::CLI11)
