@@ -81,6 +81,9 @@ struct FlipperSearchResult {
   double angle_B_rad = 0.0;       ///< the same as an angle from B's horizontal (θ_max of Alg. 1)
   double contact_length_m = 0.0;  ///< l'_f: the l' of the last contact found
   bool contact = false;           ///< false: no point touched, the flipper goes to its lowest
+  /// No point touched and some searched points had no map data: the terrain there is
+  /// unknown, not absent (KanazawaController then holds the flipper; see its tick()).
+  bool unknown = false;
 };
 
 /// What the recorder may look at after a tick. Cheap to copy: the map is shared.

@@ -134,8 +134,18 @@ ControlOutput KanazawaController::tick(const ControlInput& in) {
         out.introspection.flippers[static_cast<int>(Flipper::kLB)];
   }
   for (int i = 0; i < 4; ++i) {
-    out.joint_targets_rad[i] = std::clamp(out.introspection.flippers[i].joint_angle_rad,
-                                          -p.joint_limit_rad, p.joint_limit_rad);
+    // Deviation (the paper assumes a dense cloud): a search that touched nothing but crossed
+    // cells without data does not know the terrain is out of reach, so the flipper holds its
+    // previous target (the measured angle on the first tick) instead of going to the lowest
+    // angle. Measured with lidar_accumulated: a LiDAR on the body sees no ground within
+    // about 0.8-1 m, every flipper went to -70 deg at the start, the robot stood on its
+    // flipper tips (origin 0.085 -> 0.35 m), the LiDAR rose and saw no ground within the
+    // 2 m crop at all, and the map stayed empty.
+    const double chosen =
+        out.introspection.flippers[i].unknown
+            ? (last_output_ ? last_output_->joint_targets_rad[i] : in.joint_angles_rad[i])
+            : out.introspection.flippers[i].joint_angle_rad;
+    out.joint_targets_rad[i] = std::clamp(chosen, -p.joint_limit_rad, p.joint_limit_rad);
   }
   out.mode = mode;
   out.introspection.target = target;

@@ -127,6 +127,7 @@ FlipperSearchResult search_flipper(const perception::GridMap& map, const Flipper
       // Eq. 25 and line 8.
       const core::Vec3 s_B = pose.p_B + pose.R_BR * (p_f_R + length * direction_R);
       const auto h = map.at(Layer::kMedian, s_B.x(), s_B.y());
+      if (!h) result.unknown = true;
       // Line 9, with a small tolerance.
       if (h && s_B.z() <= *h + p.contact_tolerance_m) {
         result.angle_B_rad = theta;
@@ -137,6 +138,7 @@ FlipperSearchResult search_flipper(const perception::GridMap& map, const Flipper
       }
     }
   }
+  if (found) result.unknown = false;
   result.joint_angle_rad = std::clamp(result.angle_B_rad + sg * pose.pitch_rad, -limit, limit);
   return result;
 }

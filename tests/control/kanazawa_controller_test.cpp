@@ -115,6 +115,28 @@ TEST(KanazawaController, WithoutACloudItHoldsItsTargets) {
   EXPECT_EQ(c.tick(in).joint_targets_rad, out.joint_targets_rad);
 }
 
+// A cloud without points near the robot (a body-mounted LiDAR sees no ground within about
+// 0.8 m): no flipper search touches and every search crosses cells without data, so the
+// flippers hold (the measured angles on the first tick, then their previous targets) rather
+// than going to the lowest angle of Algorithm 1 line 2.
+TEST(KanazawaController, UnknownTerrainHoldsTheFlippersInsteadOfLoweringThem) {
+  KanazawaController c{KanazawaParams{}};
+  const core::PointCloud empty;
+  ControlInput in;
+  in.time_s = 1.0;
+  in.cloud = &empty;
+  in.command = {0.2, 0.0};
+  in.joint_angles_rad = {0.1, -0.2, 0.3, -0.4};
+  const ControlOutput first = c.tick(in);
+  EXPECT_EQ(first.joint_targets_rad, in.joint_angles_rad);
+  for (const FlipperSearchResult& f : first.introspection.flippers) {
+    EXPECT_FALSE(f.contact);
+    EXPECT_TRUE(f.unknown);
+  }
+  in.joint_angles_rad = {0.0, 0.0, 0.0, 0.0};
+  EXPECT_EQ(c.tick(in).joint_targets_rad, first.joint_targets_rad);
+}
+
 TEST(KanazawaController, DwellHoldsTheModeAfterASwitch) {
   KanazawaParams p;
   p.pose_control.mode_min_dwell_s = 2.0;
