@@ -14,6 +14,6 @@ crawlbench_test(harness_batch_test LABEL integration
   SOURCES batch_test.cpp ${PROJECT_SOURCE_DIR}/src/app/run_command.cpp
   DEPS crawlbench_harness_testing crawlbench::simulation_runner CLI11::CLI11)
 
-# The paper's five experiments closed loop (configs/suites/paper.yaml): about 9 s of CPU.
+# The paper's five experiments closed loop, oracle and lidar_accumulated: about 40 s of CPU.
 crawlbench_test(paper_experiments_test LABEL integration
   SOURCES paper_experiments_test.cpp DEPS crawlbench::simulation_runner)
