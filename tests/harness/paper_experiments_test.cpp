@@ -122,6 +122,9 @@ void expect_stairs_driving_pitch(const TrialResult& r) {
     EXPECT_NEAR(-row.pitch_rad, M_PI / 4, core::deg_to_rad(5.0)) << "t = " << row.time_s;
   }
   // The paper shows one driving stretch mid-flight; here about 2 s of it (20 Hz rows).
+  // Fragile: this trial (seed 1) keeps 40.005-48.7 deg. Over the 20 perturbed trials of
+  // paper_robustness.yaml the band holds in only 1 (driving pitch 36.7-55.0 deg there): the
+  // low values come as the front reaches the landing, the high ones while the belts slip.
   EXPECT_GE(rows, 20);
 }
 
