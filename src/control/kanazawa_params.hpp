@@ -57,8 +57,11 @@ struct PoseControlParams {
   /// the root of a rear flipper must see a step's top edge as the joint nears it, or the
   /// flipper stays at -70° behind the riser and hooks the edge. At 0.15 m (l' down to 0.17)
   /// the 0.30 m step stalled on top for 8 s at mu = 0.8 and 1.0, each rear flipper pressed on
-  /// the corner with ~100 N; at 0.12 m (down to 0.13) and below the flippers lift over the
-  /// edge and the 0.20/0.30/0.40 m steps are climbed at mu = 0.8-1.5 (configs/suites/paper.yaml).
+  /// the corner with ~100 N. Measured (oracle, seed 1): at 0.12 m the 0.20/0.30/0.40 m steps
+  /// and the oblique step are climbed at mu = 1.0-1.5 and the 45° stairs at 1.2-1.5, but at
+  /// mu = 0.8 the 0.30, 0.40 m and oblique steps get stuck (0.30 m, oblique: also at 0.10 m); 0
+  /// (the paper's r_p) climbs them at 0.8 too, while the stairs then need mu = 1.5 and pitch to
+  /// 57°. configs/suites/paper.yaml runs at mu = 1.5.
   double search_min_length_m = 0.12;
   /// Deviation: a search point touches when it is at most this far above h_med, m, >= 0.
   /// Without it, flat ground sits exactly at the contact test and the result flips between
