@@ -10,13 +10,15 @@ description: Kanazawa et al. 2025, Section 5.1, closed loop
 robot: assets/crawler/robot.yaml
 controller: kanazawa2025
 map_source: {type: oracle}
-# Belt-terrain friction 1.2, not the smooth-belt 0.8 of the physics default: a belt lying on
+# Belt-terrain friction 1.5, not the smooth-belt 0.8 of the physics default: a belt lying on
 # a 45 deg flight must hold tan 45 = 1 at least, and in closed loop the body pitches to
-# 48-57 deg on the nosings (tan 50 = 1.19). Measured: the stairs stall at mu = 0.8 and 1.0
-# (sliding back at x = 1.16 m, pitch 47-55 deg) and are climbed at 1.2 and 1.5. The paper's
-# Gazebo robot had grousers, which catch the nosings; mu = 1.2 stands for them on every
-# terrain alike (rubber on concrete is about 0.8-1.0, grousers add interlock). The steps are
-# climbed at mu = 0.8 too.
+# 48-57 deg on the nosings (tan 50 = 1.19). Measured (seed 1): the stairs slide back at
+# mu = 0.8 and 1.0 (x = 1.16 m, pitch 47-55 deg); at 1.2 they are climbed but stall 3.5 s
+# below the top and the driving pitch dips to 35 deg; at 1.5 they are climbed without the
+# long stall. The paper's Gazebo robot had grousers, which catch the nosings; mu = 1.5
+# stands for them on every terrain alike (rubber on concrete is about 0.8-1.0, grousers add
+# interlock). At mu = 0.8 the controller's default search_min_length_m (0.12 m) leaves the
+# 0.30 m, 0.40 m and oblique steps stuck; see src/control/kanazawa_params.hpp.
 physics: {belt_friction: 1.5}
 success:
   time_limit_s: 40         # s; each experiment needs about 21-26 s at 0.2 m/s
