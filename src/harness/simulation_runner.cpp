@@ -358,7 +358,7 @@ void check_trial_setup(const Trial& trial) {
 
 RunnerFactory simulation_runner_factory() {
   return [](const SuiteSpec& suite) -> std::unique_ptr<TrialRunner> {
-    return std::make_unique<SimulationRunner>(suite.file.parent_path());
+    return std::make_unique<SimulationRunner>(fs::absolute(suite.file).parent_path());
   };
 }
 

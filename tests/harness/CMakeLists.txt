@@ -14,3 +14,7 @@ target_include_directories(crawlbench_harness_testing PUBLIC ${CMAKE_CURRENT_SOU
 crawlbench_test(harness_batch_test LABEL integration
   SOURCES batch_test.cpp
   DEPS crawlbench_harness_testing crawlbench::app_commands)
+
+# The paper's five experiments closed loop, oracle and lidar_accumulated: about 40 s of CPU.
+crawlbench_test(paper_experiments_test LABEL integration
+  SOURCES paper_experiments_test.cpp DEPS crawlbench::simulation_runner)
