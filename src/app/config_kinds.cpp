@@ -8,6 +8,7 @@
 #include "sensors/imu.hpp"
 #include "sensors/lidar_config.hpp"
 #include "sensors/map_source.hpp"
+#include "sensors/sensors_config.hpp"
 #include "sim/physics_config.hpp"
 #include "terrain/terrain_spec.hpp"
 
@@ -50,10 +51,13 @@ const std::vector<ConfigKind>& config_kinds() {
        reading(sensors::read_lidar_config), nullptr},
       {"imu", "an IMU: noise and bias", "configs/sensors/imu.yaml",
        reading(sensors::read_imu_config), nullptr},
+      {"sensors", "a world's sensors in one block: lidar, imu and map_source",
+       "configs/sensors/sensors_default.yaml", reading(sensors::read_sensors_config), nullptr},
       {"map_source", "where the controller's map comes from: oracle, lidar, lidar_accumulated",
-       "configs/sensors/lidar_accumulated.yaml", reading(sensors::read_map_source_config), nullptr},
+       "configs/sensors/map_lidar_accumulated.yaml", reading(sensors::read_map_source_config),
+       nullptr},
       {"physics", "the Bullet world: time step, solver, friction, divergence limits",
-       "configs/physics/default.yaml", reading(sim::read_physics_config), nullptr},
+       "(a suite's physics: block)", reading(sim::read_physics_config), nullptr},
   };
   return kinds;
 }
