@@ -171,12 +171,12 @@ TEST(PaperExperiments, DISABLED_StairsDrivingPitchNear45Deg) {
 TEST(PaperExperiments, ObliqueStepClimbed) { expect_oblique_climbed(oracle("oblique")); }
 TEST(PaperExperiments, ObliqueStepRightFrontFirst) { expect_right_front_first(oracle("oblique")); }
 
-// ---- lidar_accumulated (configs/suites/paper_lidar.yaml): all five are climbed, but not as
-// the paper describes. Measured (seed 1): traversing mode never engages on the steps (the
-// body-mounted LiDAR sees no ground within about 0.8-1 m, so the mask at the predicted
-// centre has no data); on the stairs the driving pitch reaches 46.7-52.4 deg; on the
-// oblique step LF never rises above 10 deg. Those checks are kept, disabled, with the
-// paper's expectation unchanged.
+// ---- lidar_accumulated (configs/suites/paper_lidar.yaml): at seed 1 the three steps and the
+// oblique step are climbed, the stairs are not (below). The checks of how the paper climbs
+// (traversing mode on the steps, stairs pitch, RF before LF) were first measured while the
+// sensor sat inside its own housing mesh and saw nothing. With the fix RF again rises before
+// LF on the oblique step; traversing mode on the steps and the stairs pitch still fail and are
+// kept, disabled, with the paper's expectation unchanged, for the next measurement.
 
 TEST(PaperExperimentsLidar, Step020ClimbedUpAndDown) {
   expect_step_climbed(lidar("step_020"), 0.20);
@@ -199,7 +199,7 @@ TEST(PaperExperimentsLidar, DISABLED_Step030TraversingOnAscentAndDescent) {
 TEST(PaperExperimentsLidar, DISABLED_StairsDrivingPitchNear45Deg) {
   expect_stairs_driving_pitch(lidar("stairs"));
 }
-TEST(PaperExperimentsLidar, DISABLED_ObliqueStepRightFrontFirst) {
+TEST(PaperExperimentsLidar, ObliqueStepRightFrontFirst) {
   expect_right_front_first(lidar("oblique"));
 }
 
