@@ -275,6 +275,7 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
 
   const int steps_per_tick =
       std::max(1, static_cast<int>(std::lround(1.0 / setup.control_rate_hz / world.dt_s())));
+  std::vector<core::Pose> X_WL;  // link poses, reused every tick and step
   StepSample sample;  // reused every step: no allocation in the loop once contacts have grown
   control::ControlOutput output;
   std::string mode;
@@ -290,7 +291,7 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
       const double t = world.time_s();
       const core::Pose X_WR = world.X_WR();
       if (scene) {
-        const std::vector<core::Pose> X_WL = world.link_poses_W();
+        world.link_poses_W(X_WL);
         for (size_t i = 0; i < scene_links.size(); ++i) {
           scene->set_robot_link_pose(static_cast<int>(i), X_WL[scene_links[i]]);
         }
@@ -324,7 +325,7 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
         world.step();
         const sim::Twist twist = world.twist();
         const std::array<sim::JointState, 4> state = world.flipper_states();
-        const std::vector<core::Pose> X_WL = world.link_poses_W();
+        world.link_poses_W(X_WL);
         sample.time_s = world.time_s();
         sample.X_WR = world.X_WR();
         sample.v_WR_W = twist.v_W;

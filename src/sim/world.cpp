@@ -874,12 +874,17 @@ std::vector<JointState> World::joint_states() const {
 }
 
 std::vector<core::Pose> World::link_poses_W() const {
-  std::vector<core::Pose> X(impl_->model.links.size());
+  std::vector<core::Pose> X;
+  link_poses_W(X);
+  return X;
+}
+
+void World::link_poses_W(std::vector<core::Pose>& X) const {
+  X.resize(impl_->model.links.size());
   for (size_t i = 0; i < X.size(); ++i) {
     X[i] =
         to_pose(impl_->bodies[impl_->body_of_link[i]].body->getWorldTransform()) * impl_->X_PL[i];
   }
-  return X;
 }
 
 std::vector<core::Pose> World::loose_piece_poses_W() const {

@@ -98,6 +98,9 @@ class World {
   /// Pose of every link in W, as in RobotModel::links (collision triangles of a link are in
   /// RobotModel::links[i].collisions[k].vertices_L).
   std::vector<core::Pose> link_poses_W() const;
+  /// The same into a caller's buffer (resized to the link count), so a per-step loop does not
+  /// allocate.
+  void link_poses_W(std::vector<core::Pose>& X_WL) const;
   /// Poses of the terrain's loose pieces in W (frame P of each LoosePiece).
   std::vector<core::Pose> loose_piece_poses_W() const;
   /// Robot contacts of the last step.
