@@ -64,6 +64,8 @@ endif()
 
 # Imported targets put their headers on the system include path, so -Werror never trips on them.
 include(cmake/CrawlbenchHelpers.cmake)
+# Written by tests/bench at generate time; `crawlbench bench` reads it.
+set(CRAWLBENCH_BENCHMARK_MANIFEST ${PROJECT_BINARY_DIR}/tests/bench/benchmarks.txt)
 
 include(GNUInstallDirs)
 add_subdirectory(src)

@@ -33,4 +33,6 @@ function(crawlbench_benchmark name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark crawlbench_options)
   target_compile_definitions(${name} PRIVATE CRAWLBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # `crawlbench bench` finds the programs through the manifest tests/bench writes.
+  set_property(GLOBAL APPEND PROPERTY CRAWLBENCH_BENCHMARK_TARGETS ${name})
 endfunction()

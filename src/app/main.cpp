@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 
+#include "app/bench_command.hpp"
 #include "app/commands.hpp"
 #include "app/merge_command.hpp"
 #include "app/run_command.hpp"
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   crawlbench::app::add_run_command(app, result);
   crawlbench::app::add_merge_command(app, result);
   crawlbench::app::add_terrain_command(app, result);
+  crawlbench::app::add_bench_command(app, result);
 
   try {
     app.parse(argc, argv);

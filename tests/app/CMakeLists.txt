@@ -4,3 +4,8 @@ crawlbench_test(terrain_command_test SOURCES terrain_command_test.cpp DEPS crawl
 crawlbench_test(run_determinism_test SOURCES run_determinism_test.cpp LABEL integration
   DEPS nlohmann_json::nlohmann_json)
 add_dependencies(run_determinism_test crawlbench)
+if(CRAWLBENCH_BUILD_BENCHMARKS)
+  crawlbench_test(bench_command_test SOURCES bench_command_test.cpp LABEL integration
+    DEPS nlohmann_json::nlohmann_json)
+  add_dependencies(bench_command_test crawlbench crawlbench_bench_all)
+endif()
