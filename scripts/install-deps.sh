@@ -13,6 +13,8 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libsqlite3-dev libpng-dev
   # parallelism
   libtbb-dev libopenmpi-dev openmpi-bin
+  # a local single-node Slurm for the tests of scripts/slurm (scripts/slurm/local-cluster.sh)
+  slurm-wlm munge
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # reports

@@ -7,3 +7,9 @@ crawlbench_library(app_commands
 
 add_executable(crawlbench main.cpp)
 target_link_libraries(crawlbench PRIVATE crawlbench::app_commands crawlbench_options)
+
+# `crawlbench run --mpi` exists when the MPI library was built (MPI found, CRAWLBENCH_WITH_MPI).
+if(TARGET crawlbench_mpi)
+  target_link_libraries(crawlbench_app_commands PUBLIC crawlbench::mpi)
+  target_compile_definitions(crawlbench_app_commands PRIVATE CRAWLBENCH_HAVE_MPI=1)
+endif()

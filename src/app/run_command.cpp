@@ -6,6 +6,9 @@
 
 #include "harness/run.hpp"
 #include "harness/simulation_runner.hpp"
+#ifdef CRAWLBENCH_HAVE_MPI
+#include "harness/mpi_run.hpp"
+#endif
 
 namespace crawlbench::app {
 namespace {
@@ -40,6 +43,7 @@ void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactor
   auto trials = std::make_shared<int64_t>(-1);
   auto wall = std::make_shared<double>(-1.0);
   auto quiet = std::make_shared<bool>(false);
+  auto mpi = std::make_shared<bool>(false);
   auto terrain_dirs = std::make_shared<std::vector<std::string>>();
   command->add_option("suite", *suite, "The suite file (kind: suite)")->required();
   command->add_option("-o,--output", *output,
@@ -72,6 +76,9 @@ void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactor
   command->add_option("--terrain-dir", *terrain_dirs,
                       "Extra folder to look up 'terrain: NAME' in (repeatable)");
   command->add_flag("-q,--quiet", *quiet, "No progress output");
+  command->add_flag("--mpi", *mpi,
+                    "One run over the ranks of an MPI job (mpirun -np N crawlbench run ... --mpi): "
+                    "rank 0 hands out trials and writes the outputs, every rank runs -j workers");
   command->callback([=, &result]() {
     harness::RunOptions o = *options;
     o.suite_file = *suite;
@@ -89,7 +96,17 @@ void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactor
     auto previous = std::signal(SIGINT, on_sigint);
     harness::RunReport report;
     try {
-      report = harness::run_suite(o, factory, std::cout, std::cerr, &g_interrupted);
+      if (*mpi) {
+#ifdef CRAWLBENCH_HAVE_MPI
+        report = harness::run_suite_mpi(o, factory, std::cout, std::cerr, &g_interrupted);
+#else
+        throw core::InputError(
+            "--mpi: this crawlbench was built without MPI (configure with "
+            "MPI installed and -DCRAWLBENCH_WITH_MPI=ON)");
+#endif
+      } else {
+        report = harness::run_suite(o, factory, std::cout, std::cerr, &g_interrupted);
+      }
     } catch (...) {
       std::signal(SIGINT, previous);
       throw;

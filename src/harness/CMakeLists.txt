@@ -11,3 +11,10 @@ crawlbench_library(simulation_runner
        crawlbench::terrain crawlbench::robot)
 target_compile_definitions(crawlbench_simulation_runner PRIVATE
   CRAWLBENCH_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/crawlbench")
+
+# `crawlbench run --mpi`: only when MPI was found (and CRAWLBENCH_WITH_MPI is ON).
+if(MPI_CXX_FOUND)
+  crawlbench_library(mpi
+    SOURCES mpi_run.cpp
+    DEPS crawlbench::harness MPI::MPI_CXX)
+endif()

@@ -76,6 +76,7 @@ json run_context(const SuiteSpec& suite, const RunOptions& options, int jobs) {
                                   std::to_string(options.selection.shard_count)}};
   j["jobs"] = jobs;
   j["isolate"] = options.isolate;
+  for (const auto& [key, value] : options.extra_context.items()) j[key] = value;
   return j;
 }
 
@@ -256,7 +257,7 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
   scheduler.record_trajectories = record_any;
   scheduler.cancel = cancel;
   std::mutex count_mutex;
-  run_trials(suite, todo, *runner, scheduler, [&](FinishedTrial&& done) {
+  const FinishedCallback on_finished = [&](FinishedTrial&& done) {
     const bool success = done.record.value("outcome", "") == "success";
     if (options.record == RecordMode::kAll ||
         (options.record == RecordMode::kFailures && !success)) {
@@ -271,7 +272,12 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
       ++report.trials_run;
     }
     progress.finished(success);
-  });
+  };
+  if (options.executor) {
+    options.executor(suite, todo, *runner, scheduler, dir, on_finished);
+  } else {
+    run_trials(suite, todo, *runner, scheduler, on_finished);
+  }
   progress.close();
   const std::string table = write_summaries(dir);
   out << table;

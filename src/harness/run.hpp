@@ -4,15 +4,26 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "harness/scheduler.hpp"
 #include "harness/suite.hpp"
 #include "harness/trial.hpp"
 
 namespace crawlbench::harness {
+
+/// Runs the trials still to do of a run whose output folder `output_dir` is ready, calling
+/// `on_finished` once per finished trial (from any thread, concurrently). The default is
+/// run_trials in this process; the MPI mode (mpi_run.hpp) hands them to other ranks.
+using TrialExecutor = std::function<void(const SuiteSpec& suite, const std::vector<TrialRef>& todo,
+                                         const TrialRunner& runner, const SchedulerOptions& options,
+                                         const std::filesystem::path& output_dir,
+                                         const FinishedCallback& on_finished)>;
 
 enum class RecordMode { kNone, kFailures, kAll };
 RecordMode record_mode_from_string(const std::string& text);  ///< none, failures, all
@@ -32,6 +43,9 @@ struct RunOptions {
   std::optional<double> wall_time_limit_s;  ///< overrides the suite's limits.wall_time_s
   std::vector<std::filesystem::path> terrain_dirs;
   std::string command_line;  ///< stored in run.json
+  TrialExecutor executor;    ///< empty = run_trials (this process)
+  /// Merged into run.json (e.g. the MPI mode's {"mpi": {"ranks": N}}).
+  nlohmann::json extra_context = nlohmann::json::object();
 };
 
 /// What a run did.

@@ -59,32 +59,6 @@ bool write_all(int fd, const std::string& data) {
   return true;
 }
 
-json trajectory_json(const std::vector<TrajectoryRow>& rows) {
-  json a = json::array();
-  for (const auto& r : rows) {
-    a.push_back({r.time_s, r.p_WR.x(), r.p_WR.y(), r.p_WR.z(), r.roll_rad, r.pitch_rad, r.yaw_rad,
-                 r.joint_angle_rad, r.joint_target_rad, r.mode});
-  }
-  return a;
-}
-
-std::vector<TrajectoryRow> trajectory_from_json(const json& a) {
-  std::vector<TrajectoryRow> rows;
-  for (const auto& e : a) {
-    TrajectoryRow r;
-    r.time_s = e[0];
-    r.p_WR = core::Vec3(e[1], e[2], e[3]);
-    r.roll_rad = e[4];
-    r.pitch_rad = e[5];
-    r.yaw_rad = e[6];
-    r.joint_angle_rad = e[7].get<std::array<double, 4>>();
-    r.joint_target_rad = e[8].get<std::array<double, 4>>();
-    r.mode = e[9].get<std::string>();
-    rows.push_back(std::move(r));
-  }
-  return rows;
-}
-
 std::string describe_status(int status) {
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
@@ -129,7 +103,7 @@ void run_isolated(const SuiteSpec& suite, const std::vector<TrialRef>& trials,
         child.cancel = nullptr;
         std::optional<FinishedTrial> done = run_one_trial(suite, trials[next], runner, child);
         json message = {{"record", done->record},
-                        {"trajectory", trajectory_json(done->trajectory)}};
+                        {"trajectory", trajectory_to_json(done->trajectory)}};
         const bool ok =
             write_all(pipe_fds[1], message.dump(-1, ' ', false, json::error_handler_t::replace));
         ::close(pipe_fds[1]);
@@ -207,6 +181,32 @@ void run_isolated(const SuiteSpec& suite, const std::vector<TrialRef>& trials,
 }
 
 }  // namespace
+
+json trajectory_to_json(const std::vector<TrajectoryRow>& rows) {
+  json a = json::array();
+  for (const auto& r : rows) {
+    a.push_back({r.time_s, r.p_WR.x(), r.p_WR.y(), r.p_WR.z(), r.roll_rad, r.pitch_rad, r.yaw_rad,
+                 r.joint_angle_rad, r.joint_target_rad, r.mode});
+  }
+  return a;
+}
+
+std::vector<TrajectoryRow> trajectory_from_json(const json& a) {
+  std::vector<TrajectoryRow> rows;
+  for (const auto& e : a) {
+    TrajectoryRow r;
+    r.time_s = e[0];
+    r.p_WR = core::Vec3(e[1], e[2], e[3]);
+    r.roll_rad = e[4];
+    r.pitch_rad = e[5];
+    r.yaw_rad = e[6];
+    r.joint_angle_rad = e[7].get<std::array<double, 4>>();
+    r.joint_target_rad = e[8].get<std::array<double, 4>>();
+    r.mode = e[9].get<std::string>();
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
 
 int default_jobs() {
   cpu_set_t set;

@@ -49,6 +49,10 @@ std::optional<FinishedTrial> run_one_trial(const SuiteSpec& suite, const TrialRe
                                            const TrialRunner& runner,
                                            const SchedulerOptions& options);
 
+/// A trajectory as compact JSON rows and back, to send it between processes (--isolate, MPI).
+nlohmann::json trajectory_to_json(const std::vector<TrajectoryRow>& rows);
+std::vector<TrajectoryRow> trajectory_from_json(const nlohmann::json& rows);
+
 /// The default number of workers: the cores this process may use.
 int default_jobs();
 

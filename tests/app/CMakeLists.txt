@@ -4,3 +4,10 @@ crawlbench_test(terrain_command_test SOURCES terrain_command_test.cpp DEPS crawl
 crawlbench_test(run_determinism_test SOURCES run_determinism_test.cpp LABEL integration
   DEPS nlohmann_json::nlohmann_json)
 add_dependencies(run_determinism_test crawlbench)
+if(TARGET crawlbench_mpi)
+  crawlbench_test(mpi_run_determinism_test SOURCES mpi_run_determinism_test.cpp LABEL integration
+    DEPS nlohmann_json::nlohmann_json)
+  target_compile_definitions(mpi_run_determinism_test PRIVATE
+    CRAWLBENCH_MPIRUN="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(mpi_run_determinism_test crawlbench)
+endif()

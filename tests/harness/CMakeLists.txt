@@ -18,3 +18,25 @@ crawlbench_test(harness_batch_test LABEL integration
 # The paper's five experiments closed loop, oracle and lidar_accumulated: about 40 s of CPU.
 crawlbench_test(paper_experiments_test LABEL integration
   SOURCES paper_experiments_test.cpp DEPS crawlbench::simulation_runner)
+
+# run/merge with the synthetic runner as a program of its own, for tests that start processes.
+add_executable(synthetic_crawlbench synthetic_crawlbench.cpp)
+target_link_libraries(synthetic_crawlbench PRIVATE crawlbench_harness_testing
+                      crawlbench::app_commands crawlbench_options)
+
+# Slurm job scripts (array of shards + dependent merge) against a local single-node Slurm.
+crawlbench_test(slurm_scripts_test LABEL integration SOURCES slurm_scripts_test.cpp
+  DEPS nlohmann_json::nlohmann_json crawlbench::harness)
+target_compile_definitions(slurm_scripts_test PRIVATE
+  SYNTHETIC_CRAWLBENCH="$<TARGET_FILE:synthetic_crawlbench>")
+add_dependencies(slurm_scripts_test synthetic_crawlbench)
+
+# The MPI work queue under mpirun: same records as a local run; a rank killed, then --resume.
+if(TARGET crawlbench_mpi)
+  crawlbench_test(mpi_run_test LABEL integration SOURCES mpi_run_test.cpp
+    DEPS nlohmann_json::nlohmann_json crawlbench::mpi)
+  target_compile_definitions(mpi_run_test PRIVATE
+    SYNTHETIC_CRAWLBENCH="$<TARGET_FILE:synthetic_crawlbench>"
+    CRAWLBENCH_MPIRUN="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(mpi_run_test synthetic_crawlbench)
+endif()
