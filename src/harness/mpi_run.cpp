@@ -38,8 +38,21 @@ constexpr int kTagFailed = 5;   // rank -> 0: text; the rank cannot run trials (
 // eagerly (MPI_Send returns at once), so rank 0 never blocks on a rank that is sending.
 constexpr size_t kMaxAssign = 64;
 
-// How long a main thread waits for a local trial to finish before it polls MPI again.
-constexpr auto kPollPeriod = std::chrono::microseconds(200);
+/// How long a main thread waits for a local trial to finish before it polls MPI again: short
+/// right after something happened (a rank waiting for its next trial waits for this), doubling
+/// while nothing does, up to 1 ms (so an idle rank costs next to no CPU).
+class PollBackoff {
+ public:
+  std::chrono::microseconds next(bool busy) {
+    wait_ = busy ? std::chrono::microseconds(0)
+                 : std::min(std::chrono::microseconds(1000),
+                            std::max(std::chrono::microseconds(5), 2 * wait_));
+    return wait_;
+  }
+
+ private:
+  std::chrono::microseconds wait_{0};
+};
 
 // SIGTERM is how mpirun (and srun) end a job when one of its ranks dies; rank 0 then prints the
 // trials in flight. A signal handler can only see process-wide state: this is that state.
@@ -99,6 +112,12 @@ std::string utc_now() {
   char buffer[32];
   std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buffer;
+}
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 void broadcast_text(std::string& text, int rank) {
@@ -308,7 +327,7 @@ std::string in_flight_text(const std::vector<RankState>& ranks) {
 void coordinate(const MpiSession& mpi, const std::string& setup, const SuiteSpec& suite,
                 const std::vector<TrialRef>& todo, const TrialRunner& runner,
                 const SchedulerOptions& options, const fs::path& dir,
-                const FinishedCallback& on_finished, std::ostream& err,
+                const FinishedCallback& on_finished, bool verbose, std::ostream& err,
                 size_t* cancelled_elsewhere) {
   // On --resume, the trials the previous run had handed out but not recorded are named.
   const fs::path log_file = dir / "mpi_queue.log";
@@ -359,6 +378,8 @@ void coordinate(const MpiSession& mpi, const std::string& setup, const SuiteSpec
 
   const size_t jobs = static_cast<size_t>(options.jobs > 0 ? options.jobs : default_jobs());
   SlotPool pool(jobs, suite, runner, options);
+  const double cpu_start_s = thread_cpu_seconds();
+  PollBackoff backoff;
   auto previous_term = std::signal(SIGTERM, on_terminate);
   try {
     for (;;) {
@@ -430,8 +451,9 @@ void coordinate(const MpiSession& mpi, const std::string& setup, const SuiteSpec
       for (size_t rank = 1; rank < ranks.size(); ++rank)
         all_done = all_done && ranks[rank].finished;
       if (all_done) break;
+      const std::chrono::microseconds wait = backoff.next(busy);
       if (!busy) {
-        for (auto& done : pool.take_finished(kPollPeriod)) {
+        for (auto& done : pool.take_finished(wait)) {
           record(0, done.ref.id, std::move(done.finished));
         }
       }
@@ -448,6 +470,21 @@ void coordinate(const MpiSession& mpi, const std::string& setup, const SuiteSpec
       err << "mpi: rank " << rank << " ended with " << ranks[rank].in_flight.size()
           << " trial(s) unrecorded; --resume runs them\n";
     }
+  }
+  // Where scaling ends: the main thread of rank 0 takes every record. Its CPU time per trial
+  // (an upper bound: it includes idle polling) says how many trials/s it could take at most.
+  const double cpu_s = thread_cpu_seconds() - cpu_start_s;
+  uint64_t total = 0;
+  std::ostringstream per_rank;
+  for (size_t rank = 0; rank < ranks.size(); ++rank) {
+    total += ranks[rank].trials;
+    per_rank << (rank ? ", " : "") << rank << ": " << ranks[rank].trials;
+  }
+  if (verbose) {
+    err << "mpi: " << ranks.size() << " ranks, trials per rank " << per_rank.str()
+        << "; rank 0's queue thread used " << cpu_s << " s of CPU";
+    if (total) err << " (" << 1e6 * cpu_s / static_cast<double>(total) << " us per trial)";
+    err << "\n";
   }
 }
 
@@ -486,6 +523,7 @@ RunReport serve(const MpiSession& mpi, const RunOptions& options, const RunnerFa
 
   SlotPool pool(static_cast<size_t>(scheduler.jobs), *suite, *runner, scheduler);
   bool request_pending = false, no_more = false;
+  PollBackoff backoff;
   for (;;) {
     bool busy = false;
     for (auto& done : pool.take_finished(std::chrono::microseconds(0))) {
@@ -522,8 +560,9 @@ RunReport serve(const MpiSession& mpi, const RunOptions& options, const RunnerFa
       }
     }
     if (no_more && !request_pending && pool.idle()) break;
+    const std::chrono::microseconds wait = backoff.next(busy);
     if (!busy) {
-      for (auto& done : pool.take_finished(kPollPeriod)) {
+      for (auto& done : pool.take_finished(wait)) {
         if (done.finished) ++report.trials_run;
         send_text(encode_result(done.ref, done.finished), 0, kTagResult);
       }
@@ -588,8 +627,8 @@ RunReport run_suite_mpi(const RunOptions& options, const RunnerFactory& factory,
                         {"record_trajectories", scheduler.record_trajectories}};
     released = true;
     try {
-      coordinate(mpi, setup.dump(), suite, todo, runner, scheduler, dir, on_finished, err,
-                 &cancelled_elsewhere);
+      coordinate(mpi, setup.dump(), suite, todo, runner, scheduler, dir, on_finished,
+                 options.progress != ProgressMode::kQuiet, err, &cancelled_elsewhere);
     } catch (const std::exception& e) {
       // The other ranks wait for rank 0: without it they would hang. End the job.
       err << "crawlbench: rank 0 failed: " << e.what() << "\n";
