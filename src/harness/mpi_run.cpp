@@ -386,8 +386,8 @@ void coordinate(const MpiSession& mpi, const std::string& setup, const SuiteSpec
       if (const int sig = g_terminate_signal.load()) {
         // mpirun ends the whole job this way when a rank dies (OpenMPI's default). What is
         // recorded stays recorded; say what was in flight, and how to finish.
-        err << "mpi: rank 0 received signal " << sig << " (the job is being ended, most likely "
-            << "because a rank died); " << in_flight_text(ranks) << "\n"
+        err << "mpi: rank 0 received signal " << sig << " (the launcher ends the job: a rank died, "
+            << "or it was interrupted); " << in_flight_text(ranks) << "\n"
             << "mpi: every finished trial is in " << (dir / "trials.jsonl").string()
             << "; run the same command with --resume to finish\n";
         err.flush();
@@ -407,7 +407,8 @@ void coordinate(const MpiSession& mpi, const std::string& setup, const SuiteSpec
       MPI_Status status;
       check_mpi(MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status),
                 "MPI_Iprobe");
-      while (flag) {
+      // At most 256 messages in a row, so that rank 0's own slots are refilled in between.
+      for (int handled = 0; flag && handled < 256; ++handled) {
         busy = true;
         const int source = status.MPI_SOURCE;
         RankState& state = ranks[static_cast<size_t>(source)];
