@@ -98,9 +98,11 @@ class MpiRun : public ::testing::Test {
 };
 
 TEST_F(MpiRun, TwoRanksGiveTheRecordsOfALocalRun) {
-  ASSERT_EQ(shell(run_line(dir_ / "local", "-j 2") + " > /dev/null 2>&1"), 0);
+  ASSERT_EQ(shell(run_line(dir_ / "local", "-j 2 --record failures") + " > /dev/null 2>&1"), 0);
   const std::string log = (dir_ / "mpi.log").string();
-  ASSERT_EQ(shell(mpirun(2) + run_line(dir_ / "mpi", "-j 2 --mpi") + " > " + log + " 2>&1"), 0)
+  ASSERT_EQ(shell(mpirun(2) + run_line(dir_ / "mpi", "-j 2 --mpi --record failures") + " > " + log +
+                  " 2>&1"),
+            0)
       << read_text(log);
   const std::vector<std::string> local = stable_lines(dir_ / "local");
   ASSERT_EQ(local.size(), 30u);
@@ -109,6 +111,15 @@ TEST_F(MpiRun, TwoRanksGiveTheRecordsOfALocalRun) {
     EXPECT_TRUE(fs::exists(dir_ / "mpi" / f)) << f;
   }
   EXPECT_EQ(json::parse(read_text(dir_ / "mpi" / "run.json"))["mpi"]["ranks"], 2);
+  // Trajectories travel too (as JSON rows) and are written by rank 0 byte for byte the same.
+  size_t trajectories = 0;
+  for (const auto& entry : fs::directory_iterator(dir_ / "local" / "trajectories")) {
+    ++trajectories;
+    const fs::path other = dir_ / "mpi" / "trajectories" / entry.path().filename();
+    EXPECT_EQ(read_text(other), read_text(entry.path())) << other;
+  }
+  EXPECT_GT(trajectories, 0u);
+  EXPECT_LT(trajectories, 30u);
   // Both ranks took trials from the queue, and every trial was handed out once.
   std::map<int, int> per_rank;
   std::set<std::string> ids;
