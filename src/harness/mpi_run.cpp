@@ -512,8 +512,9 @@ RunReport serve(const MpiSession& mpi, const RunOptions& options, const RunnerFa
     }
     runner = factory(*suite);
   } catch (const std::exception& e) {
+    // Rank 0 prints why and goes on without this rank. The exit code stays 0: mpirun ends the
+    // whole job as soon as one process exits with another.
     send_text(e.what(), 0, kTagFailed);
-    report.exit_code = static_cast<int>(core::ExitCode::kBadInput);
     return report;
   }
   SchedulerOptions scheduler;

@@ -150,6 +150,27 @@ TEST_F(MpiRun, ListAndRefusedInputReleaseTheOtherRanks) {
   EXPECT_NE(read_text(log).find("already holds results"), std::string::npos) << read_text(log);
 }
 
+TEST_F(MpiRun, ARankWithAnotherSuiteIsLeftOutAndTheRunCompletes) {
+  // MPMD launch: rank 1 is given a suite file of another content (as on a node whose copy
+  // differs). It must refuse to run trials, and rank 0 must run them all.
+  std::string other = kSuite;
+  other.replace(other.find("seed: 77"), 8, "seed: 78");
+  const fs::path other_suite = dir_ / "other.yaml";
+  std::ofstream(other_suite) << other;
+  ASSERT_EQ(shell(run_line(dir_ / "local", "-j 2") + " > /dev/null 2>&1"), 0);
+  const fs::path out = dir_ / "mpi";
+  std::string rank1 = run_line(out, "-j 2 --mpi");
+  rank1.replace(rank1.find(suite_.string()), suite_.string().size(), other_suite.string());
+  const std::string log = (dir_ / "mpi.log").string();
+  ASSERT_EQ(shell(std::string(CRAWLBENCH_MPIRUN) + " --oversubscribe --allow-run-as-root -np 1 " +
+                  run_line(out, "-j 2 --mpi") + " : -np 1 " + rank1 + " > " + log + " 2>&1"),
+            0)
+      << read_text(log);
+  EXPECT_NE(read_text(log).find("rank 1 cannot run trials"), std::string::npos) << read_text(log);
+  EXPECT_EQ(stable_lines(out), stable_lines(dir_ / "local"));
+  EXPECT_EQ(read_text(out / "mpi_queue.log").find("\n1 "), std::string::npos);
+}
+
 /// The pid of the rank `rank` of the job writing to `out` (OpenMPI puts the rank into each
 /// process's environment), or -1.
 pid_t find_rank(const fs::path& out, int rank) {
