@@ -30,6 +30,9 @@ crawlbench_test(slurm_scripts_test LABEL integration SOURCES slurm_scripts_test.
 target_compile_definitions(slurm_scripts_test PRIVATE
   SYNTHETIC_CRAWLBENCH="$<TARGET_FILE:synthetic_crawlbench>")
 add_dependencies(slurm_scripts_test synthetic_crawlbench)
+if(TARGET crawlbench_mpi)
+  target_compile_definitions(slurm_scripts_test PRIVATE CRAWLBENCH_HAVE_MPI=1)
+endif()
 
 # The MPI work queue under mpirun: same records as a local run; a rank killed, then --resume.
 if(TARGET crawlbench_mpi)

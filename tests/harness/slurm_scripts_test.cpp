@@ -221,6 +221,9 @@ TEST_F(LocalSlurm, JobArrayOfShardsAndTheDependentMergeGiveTheLocalRecords) {
 }
 
 TEST_F(LocalSlurm, SrunMpiScriptGivesTheLocalRecords) {
+#ifndef CRAWLBENCH_HAVE_MPI
+  GTEST_SKIP() << "built without MPI (CRAWLBENCH_WITH_MPI=OFF or no MPI found): no run --mpi";
+#endif
   const fs::path out = dir_ / "mpi";
   const std::string log = (dir_ / "mpi.log").string();
   // Polled rather than `sbatch --wait`, whose polling interval grows to 10 s.
