@@ -192,9 +192,12 @@ pid_t find_rank(const fs::path& out, int rank) {
 }
 
 TEST_F(MpiRun, AKilledRankIsReportedAndResumeCompletesTheRun) {
-  // Slow trials (0.15 s each), one slot per rank: rank 1 always has a trial in flight.
+  // Slow trials of three lengths, two slots per rank: the slots of rank 1 run out of step, so
+  // whenever it is killed it has a trial in flight (between two trials of one slot there are
+  // a few milliseconds without).
   std::string slow = kSuite;
-  slow.replace(slow.find("sleep_ms: {choice: [0, 20, 60]}"), 31, "sleep_ms: 150");
+  slow.replace(slow.find("sleep_ms: {choice: [0, 20, 60]}"), 31,
+               "sleep_ms: {choice: [100, 170, 230]}");
   std::ofstream(suite_) << slow;
   const fs::path out = dir_ / "killed";
   const fs::path log = dir_ / "killed.log";
@@ -204,7 +207,7 @@ TEST_F(MpiRun, AKilledRankIsReportedAndResumeCompletesTheRun) {
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 1);
     dup2(fd, 2);
-    const std::string command = "exec " + mpirun(2) + run_line(out, "-j 1 --mpi");
+    const std::string command = "exec " + mpirun(2) + run_line(out, "-j 2 --mpi");
     execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -246,10 +249,13 @@ TEST_F(MpiRun, AKilledRankIsReportedAndResumeCompletesTheRun) {
   bool rank1 = false;
   for (const QueueAssignment& a : in_flight) rank1 = rank1 || a.rank == 1;
   EXPECT_TRUE(rank1) << "the killed rank's trial is among the trials in flight";
+  // Rank 0, ended by mpirun with SIGTERM, printed them too, on the line of their rank.
+  const size_t line_start = text.find("  rank 1:");
+  ASSERT_NE(line_start, std::string::npos) << text;
+  const std::string line = text.substr(line_start, text.find('\n', line_start) - line_start);
   for (const QueueAssignment& a : in_flight) {
     if (a.rank == 1) {
-      // Rank 0, ended by mpirun with SIGTERM, printed it too.
-      EXPECT_NE(text.find("rank 1: " + a.trial_id), std::string::npos) << text;
+      EXPECT_NE(line.find(" " + a.trial_id), std::string::npos) << text;
     }
   }
   EXPECT_NE(text.find("--resume"), std::string::npos) << text;
