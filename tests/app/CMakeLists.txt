@@ -9,3 +9,10 @@ if(CRAWLBENCH_BUILD_BENCHMARKS)
     DEPS nlohmann_json::nlohmann_json)
   add_dependencies(bench_command_test crawlbench crawlbench_bench_all)
 endif()
+if(TARGET crawlbench_mpi)
+  crawlbench_test(mpi_run_determinism_test SOURCES mpi_run_determinism_test.cpp LABEL integration
+    DEPS nlohmann_json::nlohmann_json)
+  target_compile_definitions(mpi_run_determinism_test PRIVATE
+    CRAWLBENCH_MPIRUN="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(mpi_run_determinism_test crawlbench)
+endif()
