@@ -15,6 +15,9 @@ packages=(
   libtbb-dev libopenmpi-dev openmpi-bin
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the gate's tests: junit.xml against the JUnit schema (xmllint) and read by a JUnit
+  # consumer (junitparser); the SQLite history queried with the sqlite3 shell
+  libxml2-utils python3-junitparser sqlite3
   # reports
   python3 python3-matplotlib python3-numpy
 )

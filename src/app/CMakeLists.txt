@@ -1,6 +1,7 @@
 crawlbench_library(app_commands
   SOURCES config_kinds.cpp list_command.cpp merge_command.cpp registry.cpp run_command.cpp
           terrain_command.cpp validate_command.cpp version_command.cpp
+          gate_command.cpp
   DEPS crawlbench::core crawlbench::terrain crawlbench::robot crawlbench::sim
        crawlbench::sensors crawlbench::control crawlbench::harness
        crawlbench::simulation_runner CLI11::CLI11 nlohmann_json::nlohmann_json)

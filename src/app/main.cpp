@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/gate_command.hpp"
 #include "app/merge_command.hpp"
 #include "app/run_command.hpp"
 #include "app/terrain_command.hpp"
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   crawlbench::app::add_validate_command(app, result);
   crawlbench::app::add_run_command(app, result);
   crawlbench::app::add_merge_command(app, result);
+  crawlbench::app::add_gate_command(app, result);
   crawlbench::app::add_terrain_command(app, result);
 
   try {

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "harness/history.hpp"
 #include "harness/run.hpp"
 #include "harness/simulation_runner.hpp"
 
@@ -72,6 +73,10 @@ void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactor
   command->add_option("--terrain-dir", *terrain_dirs,
                       "Extra folder to look up 'terrain: NAME' in (repeatable)");
   command->add_flag("-q,--quiet", *quiet, "No progress output");
+  auto db = std::make_shared<std::string>();
+  command->add_option("--db", *db,
+                      "Append the finished run (metadata, per-scenario summary, trials) to "
+                      "this SQLite history (created if needed)");
   command->callback([=, &result]() {
     harness::RunOptions o = *options;
     o.suite_file = *suite;
@@ -95,6 +100,11 @@ void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactor
       throw;
     }
     std::signal(SIGINT, previous);
+    if (!db->empty() && !o.list && report.exit_code == 0) {
+      harness::History history(*db);
+      const int64_t run_id = history.append_run(report.output_dir);
+      std::cerr << "history: run " << run_id << " in " << *db << "\n";
+    }
     result.exit_code =
         report.exit_code == 0 ? core::ExitCode::kOk : static_cast<core::ExitCode>(report.exit_code);
   });

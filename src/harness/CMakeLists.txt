@@ -1,7 +1,8 @@
 crawlbench_library(harness
-  SOURCES aggregate.cpp catalog.cpp distributions.cpp metrics.cpp progress.cpp records.cpp run.cpp
-          scheduler.cpp statistics.cpp suite.cpp trial.cpp
-  DEPS crawlbench::core TBB::tbb nlohmann_json::nlohmann_json)
+  SOURCES aggregate.cpp catalog.cpp distributions.cpp gate.cpp history.cpp junit.cpp metrics.cpp
+          progress.cpp records.cpp run.cpp scheduler.cpp significance.cpp statistics.cpp
+          suite.cpp trial.cpp
+  DEPS crawlbench::core TBB::tbb nlohmann_json::nlohmann_json SQLite::SQLite3)
 
 # The physics trial: where every layer meets. Separate from the harness mechanics so that
 # those build and test without Bullet or Embree.

@@ -499,6 +499,8 @@ std::pair<size_t, size_t> parse_shard(const std::string& text) {
   return {i, n};
 }
 
+GateConfig read_gate_config(const core::ConfigNode& node) { return Reader::read_gate(node); }
+
 std::string hash_hex(const std::string& text) {
   char buffer[17];
   std::snprintf(buffer, sizeof buffer, "%016llx",

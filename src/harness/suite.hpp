@@ -41,6 +41,10 @@ struct GateConfig {
   double collision_tolerance = 0.05;  ///< allowed increase of collision rate, >= 0
 };
 
+/// Reads a `gate:` block (absent: the defaults and no rules); problems are reported to the
+/// node's document. read_suite_file uses it; `crawlbench gate` reads the suite as run with it.
+GateConfig read_gate_config(const core::ConfigNode& node);
+
 /// One scenario after includes and merging: the unresolved trial document.
 struct ScenarioSpec {
   std::string name;

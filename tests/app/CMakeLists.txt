@@ -4,3 +4,7 @@ crawlbench_test(terrain_command_test SOURCES terrain_command_test.cpp DEPS crawl
 crawlbench_test(run_determinism_test SOURCES run_determinism_test.cpp LABEL integration
   DEPS nlohmann_json::nlohmann_json)
 add_dependencies(run_determinism_test crawlbench)
+# The gate on real physics: the paper's and the fixed controller on the 0.40 m step, 8 seeded
+# trials each (about 30 s of CPU, 15 s on two cores).
+crawlbench_test(gate_command_test SOURCES gate_command_test.cpp LABEL integration)
+add_dependencies(gate_command_test crawlbench)

@@ -18,3 +18,9 @@ crawlbench_test(harness_batch_test LABEL integration
 # The paper's five experiments closed loop, oracle and lidar_accumulated: about 40 s of CPU.
 crawlbench_test(paper_experiments_test LABEL integration
   SOURCES paper_experiments_test.cpp DEPS crawlbench::simulation_runner)
+
+# Significance tests on hand-computed values; the gate, junit.xml (schema and a JUnit
+# consumer: xmllint and python3-junitparser) and the SQLite history on synthetic runs.
+crawlbench_test(harness_significance_test SOURCES significance_test.cpp DEPS crawlbench::harness)
+crawlbench_test(harness_gate_test LABEL integration
+  SOURCES gate_test.cpp DEPS crawlbench_harness_testing)

@@ -1,0 +1,622 @@
+#include "harness/gate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "core/config_reader.hpp"
+#include "core/error.hpp"
+#include "core/frames.hpp"
+#include "harness/aggregate.hpp"
+#include "harness/history.hpp"
+#include "harness/junit.hpp"
+#include "harness/records.hpp"
+#include "harness/significance.hpp"
+
+namespace crawlbench::harness {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr double kDegPerRad = 180.0 / core::kPi;
+/// Slack of the threshold comparisons: 9/10 >= 0.9 must hold although both are rounded.
+constexpr double kSlack = 1e-12;
+constexpr const char* kBaselineKind = "crawlbench-baseline";
+
+std::string fixed(double x, int digits) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << x;
+  return out.str();
+}
+
+/// A p-value: 3 significant digits, in scientific notation when small.
+std::string p_text(double p) {
+  std::ostringstream out;
+  if (p != 0.0 && p < 1e-3) {
+    out << std::scientific << std::setprecision(2) << p;
+  } else {
+    out << std::setprecision(3) << p;
+  }
+  return out.str();
+}
+
+std::string count_text(size_t k, size_t n) { return std::to_string(k) + "/" + std::to_string(n); }
+
+json number_or_null(const std::optional<double>& x) {
+  return x && std::isfinite(*x) ? json(*x) : json(nullptr);
+}
+
+std::optional<double> optional_number(const json& j) {
+  if (j.is_number()) return j.get<double>();
+  return std::nullopt;
+}
+
+json read_json(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw core::FileError("cannot read " + file.string());
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw core::FileError(file.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+/// A scenario object of summary.json (or of a baseline file) as the gate sees it.
+GateScenario scenario_from_summary(const json& s, const std::string& where) {
+  GateScenario g;
+  try {
+    g.name = s.at("scenario").get<std::string>();
+    g.trials = s.at("trials").get<size_t>();
+    g.successes = s.at("successes").get<size_t>();
+    g.errors = s.value("errors", size_t{0});
+    const json& interval = s.at("success_interval");
+    g.success_interval = {interval.at("lower").get<double>(), interval.at("upper").get<double>()};
+    g.interval_confidence = interval.value("confidence", 0.95);
+    if (s.contains("tilt") && s["tilt"].contains("max_tilt_rad")) {
+      g.p95_max_tilt_rad = optional_number(s["tilt"]["max_tilt_rad"].value("p95", json()));
+    }
+    g.collision_rate = optional_number(s.value("collision_rate", json()));
+    g.wall_time_s = s.value("wall_time_s", 0.0);
+  } catch (const json::exception& e) {
+    throw core::InputError(where + ": a scenario lacks a field the gate needs: " + e.what());
+  }
+  if (g.successes > g.trials) throw core::InputError(where + ": successes > trials in " + g.name);
+  return g;
+}
+
+json scenario_json(const GateScenario& g) {
+  return {{"scenario", g.name},
+          {"trials", g.trials},
+          {"successes", g.successes},
+          {"errors", g.errors},
+          {"success_rate", g.trials ? json(g.success_rate()) : json(nullptr)},
+          {"success_interval",
+           {{"lower", g.success_interval.lower},
+            {"upper", g.success_interval.upper},
+            {"confidence", g.interval_confidence},
+            {"method", "wilson"}}},
+          {"tilt", {{"max_tilt_rad", {{"p95", number_or_null(g.p95_max_tilt_rad)}}}}},
+          {"collision_rate", number_or_null(g.collision_rate)},
+          {"wall_time_s", g.wall_time_s}};
+}
+
+GateTrial trial_from_json(const json& r, const std::string& where) {
+  GateTrial t;
+  try {
+    t.trial_id = r.at("trial_id").get<std::string>();
+    t.seed = r.at("seed").get<uint64_t>();
+    t.parameters = r.value("parameters", json::object());
+    t.outcome = r.value("outcome", "");
+    t.success = t.outcome == "success";
+  } catch (const json::exception& e) {
+    throw core::InputError(where + ": a trial lacks a field the gate needs: " + e.what());
+  }
+  return t;
+}
+
+/// Attaches trials (records or a baseline file's compact trials) to their scenarios.
+void attach_trials(GateRun& run, const json& trials, const std::string& where) {
+  std::map<std::string, GateScenario*> by_name;
+  for (GateScenario& s : run.scenarios) by_name[s.name] = &s;
+  for (const json& r : trials) {
+    const std::string scenario = r.value("scenario", "");
+    auto it = by_name.find(scenario);
+    if (it == by_name.end()) {
+      throw core::InputError(where + ": trial of unknown scenario '" + scenario + "'");
+    }
+    it->second->trial_list.push_back(trial_from_json(r, where));
+  }
+  run.has_trials = true;
+}
+
+/// Why the trials of two scenarios cannot be paired; nullopt when they can: the same trial
+/// ids with the same seeds and the same drawn parameters (the same perturbations).
+std::optional<std::string> unpaired_reason(const GateRun& candidate, const GateScenario& c,
+                                           const GateRun& baseline, const GateScenario& b) {
+  if (!baseline.has_trials) return "the baseline has no per-trial outcomes";
+  if (!candidate.has_trials) return "this run has no per-trial outcomes";
+  if (c.trial_list.size() != b.trial_list.size()) {
+    return "different trial counts (" + std::to_string(c.trial_list.size()) + " vs " +
+           std::to_string(b.trial_list.size()) + ")";
+  }
+  std::map<std::string, const GateTrial*> base;
+  for (const GateTrial& t : b.trial_list) base[t.trial_id] = &t;
+  for (const GateTrial& t : c.trial_list) {
+    auto it = base.find(t.trial_id);
+    if (it == base.end()) return "trial " + t.trial_id + " is not in the baseline";
+    if (it->second->seed != t.seed) {
+      return "trial " + t.trial_id + " has seed " + std::to_string(t.seed) + ", the baseline's " +
+             std::to_string(it->second->seed);
+    }
+    if (it->second->parameters != t.parameters) {
+      return "trial " + t.trial_id + " drew other parameters than the baseline's";
+    }
+  }
+  return std::nullopt;
+}
+
+GateCheck success_regression(const GateRun& candidate, const GateScenario& c,
+                             const GateRun& baseline, const GateScenario& b, double alpha,
+                             std::vector<std::string>& notes) {
+  GateCheck check{c.name, "regression.success", true, "", json::object()};
+  const std::string counts = "success " + count_text(c.successes, c.trials) + " vs baseline " +
+                             count_text(b.successes, b.trials);
+  check.numbers = {{"successes", c.successes},
+                   {"trials", c.trials},
+                   {"baseline_successes", b.successes},
+                   {"baseline_trials", b.trials},
+                   {"alpha", alpha}};
+  double p = 1.0;
+  std::string test;
+  const auto reason = unpaired_reason(candidate, c, baseline, b);
+  if (!reason) {
+    std::map<std::string, bool> base;
+    for (const GateTrial& t : b.trial_list) base[t.trial_id] = t.success;
+    size_t regressed = 0, improved = 0;
+    for (const GateTrial& t : c.trial_list) {
+      const bool before = base[t.trial_id];
+      regressed += before && !t.success ? 1 : 0;
+      improved += !before && t.success ? 1 : 0;
+    }
+    const McNemarResult m = mcnemar_regression(regressed, improved);
+    p = m.p_exact;
+    test = "paired on " + std::to_string(c.trial_list.size()) +
+           " trials (same seeds): " + std::to_string(regressed) + " regressed, " +
+           std::to_string(improved) + " improved; McNemar exact one-sided p = " + p_text(p) +
+           " (mid-p " + p_text(m.p_mid) + ")";
+    check.numbers["test"] = "mcnemar_exact";
+    check.numbers["pairs"] = c.trial_list.size();
+    check.numbers["regressed"] = regressed;
+    check.numbers["improved"] = improved;
+    check.numbers["p_mid"] = m.p_mid;
+  } else {
+    p = fisher_exact_regression(b.successes, b.trials, c.successes, c.trials);
+    const TwoProportionZ z =
+        two_proportion_z_regression(b.successes, b.trials, c.successes, c.trials);
+    test = "unpaired (" + *reason + "): Fisher exact one-sided p = " + p_text(p) +
+           " (two-proportion z = " + fixed(z.z, 2) + ", p = " + p_text(z.p_value) + ")";
+    check.numbers["test"] = "fisher_exact";
+    check.numbers["unpaired_reason"] = *reason;
+    check.numbers["z"] = z.z;
+    check.numbers["p_z"] = z.p_value;
+    notes.push_back(c.name + ": compared unpaired: " + *reason);
+  }
+  check.numbers["p_value"] = p;
+  check.passed = !(p < alpha);
+  check.detail = counts + "; " + test + (check.passed ? " >= " : " < ") + p_text(alpha) +
+                 (check.passed ? ": no significant regression" : ": significant regression");
+  return check;
+}
+
+/// The `gate:` block of a results folder's suite.yaml. That file is the suite as run (each
+/// scenario's trial document expanded), not a suite to read again: only its gate is read.
+GateConfig read_results_gate(const fs::path& file) {
+  auto document = core::ConfigDocument::load_file(file);
+  if (!document->parsed()) document->finish();
+  core::ConfigNode root = document->root();
+  const GateConfig gate = read_gate_config(root.child("gate"));
+  if (root.is_map()) {
+    for (const auto& entry : root.yaml()) root.child(entry.first.Scalar()).accept_any();
+  }
+  document->finish();
+  return gate;
+}
+
+}  // namespace
+
+const GateScenario* GateRun::find(const std::string& name) const {
+  for (const GateScenario& s : scenarios) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+StatisticsConfig statistics_of_context(const json& context) {
+  StatisticsConfig stats;
+  if (context.contains("statistics")) {
+    stats.confidence = context["statistics"].value("confidence", stats.confidence);
+    stats.reliability_confidence =
+        context["statistics"].value("reliability_confidence", stats.reliability_confidence);
+    stats.bins = context["statistics"].value("bins", stats.bins);
+  }
+  return stats;
+}
+
+GateRun gate_run_from_records(const json& context, const std::vector<json>& records) {
+  const StatisticsConfig stats = statistics_of_context(context);
+  const auto order = context.value("scenario_order", std::vector<std::string>{});
+  const json summary = summarize(records, order, stats);
+  GateRun run;
+  run.context = context;
+  for (const json& s : summary["scenarios"]) {
+    run.scenarios.push_back(scenario_from_summary(s, "records"));
+  }
+  attach_trials(run, json(records), "records");
+  return run;
+}
+
+GateRun read_gate_run(const fs::path& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    for (const char* name : {"run.json", "trials.jsonl"}) {
+      if (!fs::exists(path / name, ec)) {
+        throw core::InputError(path.string() + " is not a results folder: no " + name);
+      }
+    }
+    GateRun run =
+        gate_run_from_records(read_json(path / "run.json"), read_records(path / "trials.jsonl"));
+    run.source = path.string();
+    return run;
+  }
+  if (!fs::exists(path, ec))
+    throw core::InputError("no such baseline or results: " + path.string());
+  const json j = read_json(path);
+  if (!j.is_object() || !j.contains("scenarios") || !j["scenarios"].is_array()) {
+    throw core::InputError(path.string() +
+                           " is neither a summary.json nor a baseline file (no \"scenarios\")");
+  }
+  GateRun run;
+  run.source = path.string();
+  run.context = j.value("context", json::object());
+  for (const json& s : j["scenarios"]) {
+    run.scenarios.push_back(scenario_from_summary(s, path.string()));
+  }
+  if (j.value("kind", "") == kBaselineKind && j.contains("trials")) {
+    attach_trials(run, j["trials"], path.string());
+  }
+  return run;
+}
+
+json baseline_json(const GateRun& run) {
+  json scenarios = json::array();
+  json trials = json::array();
+  for (const GateScenario& s : run.scenarios) {
+    scenarios.push_back(scenario_json(s));
+    for (const GateTrial& t : s.trial_list) {
+      trials.push_back({{"trial_id", t.trial_id},
+                        {"scenario", s.name},
+                        {"seed", t.seed},
+                        {"parameters", t.parameters},
+                        {"outcome", t.outcome}});
+    }
+  }
+  json j = {{"kind", kBaselineKind},
+            {"format_version", 1},
+            {"context", run.context},
+            {"scenarios", scenarios}};
+  if (run.has_trials) j["trials"] = trials;
+  return j;
+}
+
+size_t GateReport::failed() const {
+  return static_cast<size_t>(
+      std::count_if(checks.begin(), checks.end(), [](const GateCheck& c) { return !c.passed; }));
+}
+
+GateReport evaluate_gate(const GateConfig& config, const GateRun& candidate,
+                         const GateRun* baseline, const GateOptions& options) {
+  GateReport report;
+  report.suite = candidate.context.value("suite", "");
+  report.suite_hash = candidate.context.value("suite_hash", "");
+  report.results = candidate.source;
+  report.baseline = baseline ? baseline->source : "";
+  report.confidence = options.confidence.value_or(config.confidence);
+  if (!(report.confidence > 0.0 && report.confidence < 1.0)) {
+    throw core::InputError("--confidence must be in (0, 1) (got " +
+                           std::to_string(report.confidence) + ")");
+  }
+  report.tilt_tolerance_deg = config.tilt_tolerance_deg;
+  report.collision_tolerance = config.collision_tolerance;
+  for (const GateScenario& s : candidate.scenarios) report.scenarios.push_back(s.name);
+
+  // Rules, in the order written; within a rule, the run's scenario order.
+  for (const GateRule& rule : config.rules) {
+    bool matched = false;
+    for (const GateScenario& s : candidate.scenarios) {
+      if (!glob_match(rule.scenarios, s.name)) continue;
+      matched = true;
+      auto add = [&](const char* name, bool passed, std::string detail, json numbers) {
+        report.checks.push_back({s.name, name, passed, std::move(detail), std::move(numbers)});
+      };
+      if (rule.min_success_rate) {
+        const double limit = *rule.min_success_rate;
+        const bool ok = s.success_rate() >= limit - kSlack;
+        add("min_success_rate", ok,
+            "success rate " + fixed(s.success_rate(), 3) + " (" +
+                count_text(s.successes, s.trials) + ") " + (ok ? ">= " : "< ") + fixed(limit, 3),
+            {{"value", s.success_rate()},
+             {"limit", limit},
+             {"successes", s.successes},
+             {"trials", s.trials}});
+      }
+      if (rule.min_success_lower_bound) {
+        const double limit = *rule.min_success_lower_bound;
+        const double lower = s.success_interval.lower;
+        const bool ok = lower >= limit - kSlack;
+        add("min_success_lower_bound", ok,
+            "Wilson lower bound " + fixed(lower, 3) + " (" + fixed(100 * s.interval_confidence, 0) +
+                "% two-sided, " + count_text(s.successes, s.trials) + ") " + (ok ? ">= " : "< ") +
+                fixed(limit, 3),
+            {{"value", lower}, {"limit", limit}, {"confidence", s.interval_confidence}});
+      }
+      if (rule.max_p95_tilt_deg) {
+        const double limit = *rule.max_p95_tilt_deg;
+        if (!s.p95_max_tilt_rad) {
+          add("max_p95_tilt_deg", false, "no tilt measured (no trial has metrics)",
+              {{"value", nullptr}, {"limit", limit}});
+        } else {
+          const double v = *s.p95_max_tilt_rad * kDegPerRad;
+          const bool ok = v <= limit + kSlack;
+          add("max_p95_tilt_deg", ok,
+              "p95 of max tilt " + fixed(v, 1) + " deg " + (ok ? "<= " : "> ") + fixed(limit, 1) +
+                  " deg",
+              {{"value", v}, {"limit", limit}});
+        }
+      }
+      if (rule.max_collision_rate) {
+        const double limit = *rule.max_collision_rate;
+        if (!s.collision_rate) {
+          add("max_collision_rate", false, "no collisions measured (no trial has metrics)",
+              {{"value", nullptr}, {"limit", limit}});
+        } else {
+          const bool ok = *s.collision_rate <= limit + kSlack;
+          add("max_collision_rate", ok,
+              "hull collisions per trial " + fixed(*s.collision_rate, 3) + " " +
+                  (ok ? "<= " : "> ") + fixed(limit, 3),
+              {{"value", *s.collision_rate}, {"limit", limit}});
+        }
+      }
+      if (rule.max_errors) {
+        const bool ok = s.errors <= static_cast<size_t>(*rule.max_errors);
+        add("max_errors", ok,
+            "errors " + std::to_string(s.errors) + " " + (ok ? "<= " : "> ") +
+                std::to_string(*rule.max_errors),
+            {{"value", s.errors}, {"limit", *rule.max_errors}});
+      }
+    }
+    if (!matched) {
+      report.checks.push_back(
+          {rule.scenarios,
+           "rule.matches",
+           false,
+           "the rule's glob '" + rule.scenarios + "' matches no scenario of this run",
+           {{"scenarios", rule.scenarios}}});
+    }
+  }
+
+  if (baseline) {
+    const double alpha = 1.0 - report.confidence;
+    for (const GateScenario& b : baseline->scenarios) {
+      const GateScenario* c = candidate.find(b.name);
+      if (!c) {
+        report.scenarios.push_back(b.name);
+        report.checks.push_back({b.name,
+                                 "baseline.scenario_present",
+                                 false,
+                                 "in the baseline (" + count_text(b.successes, b.trials) +
+                                     " successes) but not in this run",
+                                 {{"baseline_trials", b.trials}}});
+        continue;
+      }
+      report.checks.push_back(success_regression(candidate, *c, *baseline, b, alpha, report.notes));
+      if (c->p95_max_tilt_rad && b.p95_max_tilt_rad) {
+        const double v = *c->p95_max_tilt_rad * kDegPerRad;
+        const double base = *b.p95_max_tilt_rad * kDegPerRad;
+        const bool ok = v <= base + config.tilt_tolerance_deg + kSlack;
+        report.checks.push_back(
+            {c->name,
+             "regression.p95_tilt",
+             ok,
+             "p95 of max tilt " + fixed(v, 1) + " deg vs baseline " + fixed(base, 1) +
+                 " deg + tolerance " + fixed(config.tilt_tolerance_deg, 1) + " deg" +
+                 (ok ? ": within"
+                     : ": exceeded by " + fixed(v - base - config.tilt_tolerance_deg, 1) + " deg"),
+             {{"value", v}, {"baseline", base}, {"tolerance", config.tilt_tolerance_deg}}});
+      }
+      if (c->collision_rate && b.collision_rate) {
+        const double v = *c->collision_rate;
+        const double base = *b.collision_rate;
+        const bool ok = v <= base + config.collision_tolerance + kSlack;
+        report.checks.push_back(
+            {c->name,
+             "regression.collision_rate",
+             ok,
+             "hull collisions per trial " + fixed(v, 3) + " vs baseline " + fixed(base, 3) +
+                 " + tolerance " + fixed(config.collision_tolerance, 3) +
+                 (ok ? ": within"
+                     : ": exceeded by " + fixed(v - base - config.collision_tolerance, 3)),
+             {{"value", v}, {"baseline", base}, {"tolerance", config.collision_tolerance}}});
+      }
+    }
+    for (const GateScenario& c : candidate.scenarios) {
+      if (!baseline->find(c.name)) {
+        report.notes.push_back(c.name + ": not in the baseline, no regression test");
+      }
+    }
+  }
+  report.passed = report.failed() == 0;
+  return report;
+}
+
+std::string gate_text(const GateReport& report) {
+  std::ostringstream out;
+  out << "gate: suite " << report.suite << " (hash " << report.suite_hash << "), results "
+      << report.results << "\n";
+  if (!report.baseline.empty()) {
+    out << "gate: baseline " << report.baseline << ", confidence " << report.confidence
+        << " (one-sided), tilt tolerance " << report.tilt_tolerance_deg
+        << " deg, collision tolerance " << report.collision_tolerance << "\n";
+  }
+  size_t width = 8, rule_width = 8;
+  for (const GateCheck& c : report.checks) {
+    width = std::max(width, c.scenario.size());
+    rule_width = std::max(rule_width, c.rule.size());
+  }
+  for (const GateCheck& c : report.checks) {
+    out << (c.passed ? "PASS  " : "FAIL  ") << std::left << std::setw(static_cast<int>(width))
+        << c.scenario << "  " << std::setw(static_cast<int>(rule_width)) << c.rule << "  "
+        << c.detail << "\n";
+  }
+  for (const std::string& n : report.notes) out << "note: " << n << "\n";
+  out << "gate: " << (report.passed ? "PASS" : "FAIL") << " (" << report.failed() << " of "
+      << report.checks.size() << " checks failed)\n";
+  return out.str();
+}
+
+std::string gate_markdown(const GateReport& report) {
+  auto cell = [](std::string s) {
+    std::string out;
+    for (char ch : s) {
+      if (ch == '|') {
+        out += "\\|";
+      } else if (ch == '\n') {
+        out += ' ';
+      } else {
+        out += ch;
+      }
+    }
+    return out;
+  };
+  std::ostringstream out;
+  out << "## crawlbench gate: " << (report.passed ? "PASS" : "FAIL") << " — suite `" << report.suite
+      << "`\n\n";
+  out << report.failed() << " of " << report.checks.size() << " checks failed. Results `"
+      << report.results << "`";
+  if (!report.baseline.empty()) {
+    out << ", baseline `" << report.baseline << "` (one-sided confidence " << report.confidence
+        << ", tilt tolerance " << report.tilt_tolerance_deg << " deg, collision tolerance "
+        << report.collision_tolerance << ")";
+  }
+  out << ".\n\n";
+  out << "| | scenario | check | numbers |\n|---|---|---|---|\n";
+  // Failures first: a long table should show what broke without scrolling.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const GateCheck& c : report.checks) {
+      if (c.passed != (pass == 1)) continue;
+      out << "| " << (c.passed ? "✅" : "❌") << " | " << cell(c.scenario) << " | `" << c.rule
+          << "` | " << cell(c.detail) << " |\n";
+    }
+  }
+  if (!report.notes.empty()) {
+    out << "\n";
+    for (const std::string& n : report.notes) out << "- " << cell(n) << "\n";
+  }
+  return out.str();
+}
+
+json gate_json(const GateReport& report) {
+  json checks = json::array();
+  for (const GateCheck& c : report.checks) {
+    checks.push_back({{"scenario", c.scenario},
+                      {"rule", c.rule},
+                      {"passed", c.passed},
+                      {"detail", c.detail},
+                      {"numbers", c.numbers}});
+  }
+  return {{"verdict", report.passed ? "pass" : "fail"},
+          {"suite", report.suite},
+          {"suite_hash", report.suite_hash},
+          {"results", report.results},
+          {"baseline", report.baseline.empty() ? json(nullptr) : json(report.baseline)},
+          {"confidence", report.confidence},
+          {"tilt_tolerance_deg", report.tilt_tolerance_deg},
+          {"collision_tolerance", report.collision_tolerance},
+          {"checks_failed", report.failed()},
+          {"checks", checks},
+          {"notes", report.notes}};
+}
+
+int run_gate(const GateInvocation& inv, std::ostream& out, std::ostream& err) {
+  const fs::path& dir = inv.results;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw core::InputError("no results folder " + dir.string());
+  if (!fs::exists(dir / "suite.yaml", ec)) {
+    throw core::InputError(dir.string() + " has no suite.yaml (the suite as run, with its rules)");
+  }
+  if (!inv.baseline.empty() && inv.baseline_from_db) {
+    throw core::InputError("give either --baseline or --baseline-from-db, not both");
+  }
+  if (inv.baseline_from_db && inv.db.empty()) {
+    throw core::InputError("--baseline-from-db needs --db FILE");
+  }
+  const GateConfig gate = read_results_gate(dir / "suite.yaml");
+  const GateRun candidate = read_gate_run(dir);
+  if (gate.rules.empty() && inv.baseline.empty() && !inv.baseline_from_db) {
+    throw core::InputError("nothing to check: the suite has no gate rules (gate.rules) and no " +
+                           std::string("baseline was given"));
+  }
+
+  std::optional<History> history;
+  int64_t run_id = 0;
+  if (!inv.db.empty()) {
+    history.emplace(inv.db);
+    run_id = history->append_run(dir);
+  }
+  std::optional<GateRun> baseline;
+  if (!inv.baseline.empty()) baseline = read_gate_run(inv.baseline);
+  std::string missing_baseline_note;
+  if (inv.baseline_from_db) {
+    baseline = history->last_passing_run(candidate.context.value("suite", ""), run_id);
+    if (!baseline) {
+      missing_baseline_note = "no passing run of suite '" + candidate.context.value("suite", "") +
+                              "' in " + inv.db.string() + ": no baseline comparison";
+    }
+  }
+
+  GateReport report = evaluate_gate(gate, candidate, baseline ? &*baseline : nullptr, inv.options);
+  if (!missing_baseline_note.empty())
+    report.notes.insert(report.notes.begin(), missing_baseline_note);
+
+  write_file_atomically(dir / "gate.json", gate_json(report).dump(2) + "\n");
+  const std::string markdown = gate_markdown(report);
+  write_file_atomically(dir / "gate.md", markdown);
+  const fs::path junit = inv.junit.empty() ? dir / "junit.xml" : inv.junit;
+  write_file_atomically(junit, junit_xml(report, candidate));
+  if (!inv.markdown.empty()) {
+    write_file_atomically(inv.markdown, markdown);
+  } else if (!inv.github_step_summary.empty()) {
+    std::ofstream summary(inv.github_step_summary, std::ios::app);
+    summary << markdown << "\n";
+    if (!summary) throw core::FileError("cannot append to " + inv.github_step_summary);
+  }
+  if (history) history->record_gate(run_id, report);
+
+  out << gate_text(report);
+  if (!inv.update_baseline.empty()) {
+    if (report.passed) {
+      write_file_atomically(inv.update_baseline, baseline_json(candidate).dump(1) + "\n");
+      err << "gate: wrote baseline " << inv.update_baseline.string() << "\n";
+    } else {
+      err << "gate: baseline " << inv.update_baseline.string()
+          << " not updated: the gate failed (run without --baseline to accept a change)\n";
+    }
+  }
+  err << "gate: junit " << junit.string() << "\n";
+  return report.passed ? 0 : 1;
+}
+
+}  // namespace crawlbench::harness

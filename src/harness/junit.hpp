@@ -1,0 +1,20 @@
+#pragma once
+/// The gate's report as JUnit XML (junit.xml), the format the test reporters of GitLab,
+/// Jenkins and GitHub read: one <testsuite> per run, one <testcase> per scenario; a scenario
+/// with a failed check carries one <failure> naming the rules, with every failed check's
+/// numbers in its text. Element reference: src/harness/README.md, "junit.xml".
+
+#include <string>
+
+#include "harness/gate.hpp"
+
+namespace crawlbench::harness {
+
+/// The junit.xml text of a gate report on `candidate` (whose wall times and context it uses).
+std::string junit_xml(const GateReport& report, const GateRun& candidate);
+
+/// `text` escaped for XML character data and attribute values (&, <, >, ", '); characters
+/// XML 1.0 forbids (control characters other than tab, newline, carriage return) dropped.
+std::string xml_escape(const std::string& text);
+
+}  // namespace crawlbench::harness
