@@ -120,4 +120,12 @@ TEST(GateCommand, PaperControllerPassesFixedControllerIsASignificantRegression) 
   if (!HasFailure()) fs::remove_all(dir);
 }
 
+TEST(GateCommand, TheExampleCiSuiteIsValid) {
+  // scripts/ci/regression_suite.yaml is what the example workflows run: it must stay a valid
+  // suite with valid gate rules.
+  const CommandRun r = crawlbench("validate " + std::string(CRAWLBENCH_SOURCE_DIR) +
+                                  "/scripts/ci/regression_suite.yaml");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
 }  // namespace
