@@ -516,6 +516,38 @@ TEST_F(GateFiles, RunGateWritesItsFilesAndKeepsHistory) {
   EXPECT_TRUE(contains(out.str(), "paired on 8 trials")) << out.str();
 }
 
+TEST_F(GateFiles, AppendingARunAgainReplacesIt) {
+  write(dir_ / "s.yaml", synthetic_suite(0.1, ""));
+  RunOptions o;
+  o.suite_file = dir_ / "s.yaml";
+  o.output_dir = dir_ / "r";
+  o.progress = ProgressMode::kQuiet;
+  o.selection.trials = 3;
+  std::ostringstream sink;
+  run_suite(o, synthetic(), sink, sink);
+  const fs::path db = dir_ / "h.sqlite";
+  int64_t first = 0;
+  {
+    History history(db);
+    first = history.append_run(dir_ / "r");
+  }
+  // Resumed with more trials: the same run.json in the same folder, so the same row.
+  o.selection.trials.reset();
+  o.resume = true;
+  run_suite(o, synthetic(), sink, sink);
+  {
+    History history(db);
+    EXPECT_EQ(history.append_run(dir_ / "r"), first);
+  }
+  const auto [code, rows] =
+      shell("sqlite3 " + db.string() +
+            " \"SELECT count(*), max(trials) FROM runs; SELECT count(*) FROM trials;\"");
+  EXPECT_EQ(rows, "1|8\n8\n") << rows;
+  // A database of another schema version is refused, not misread.
+  shell("sqlite3 " + db.string() + " \"PRAGMA user_version = 7\"");
+  EXPECT_THROW(History{db}, core::FileError);
+}
+
 TEST_F(GateFiles, TheReadmeShowsTheSchemaAsCreated) {
   const std::string readme = read(fs::path(CRAWLBENCH_SOURCE_DIR) / "src/harness/README.md");
   const size_t section = readme.find("## History (SQLite)");
