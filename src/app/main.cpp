@@ -6,6 +6,7 @@
 
 #include "app/bench_command.hpp"
 #include "app/commands.hpp"
+#include "app/gate_command.hpp"
 #include "app/merge_command.hpp"
 #include "app/run_command.hpp"
 #include "app/terrain_command.hpp"
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   crawlbench::app::add_validate_command(app, result);
   crawlbench::app::add_run_command(app, result);
   crawlbench::app::add_merge_command(app, result);
+  crawlbench::app::add_gate_command(app, result);
   crawlbench::app::add_terrain_command(app, result);
   crawlbench::app::add_bench_command(app, result);
 

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "harness/history.hpp"
 #include "harness/run.hpp"
 #include "harness/simulation_runner.hpp"
 #ifdef CRAWLBENCH_HAVE_MPI
@@ -79,6 +80,10 @@ void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactor
   command->add_flag("--mpi", *mpi,
                     "One run over the ranks of an MPI job (mpirun -np N crawlbench run ... --mpi): "
                     "rank 0 hands out trials and writes the outputs, every rank runs -j workers");
+  auto db = std::make_shared<std::string>();
+  command->add_option("--db", *db,
+                      "Append the finished run (metadata, per-scenario summary, trials) to "
+                      "this SQLite history (created if needed)");
   command->callback([=, &result]() {
     harness::RunOptions o = *options;
     o.suite_file = *suite;
@@ -112,6 +117,11 @@ void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactor
       throw;
     }
     std::signal(SIGINT, previous);
+    if (!db->empty() && !o.list && report.exit_code == 0) {
+      harness::History history(*db);
+      const int64_t run_id = history.append_run(report.output_dir);
+      std::cerr << "history: run " << run_id << " in " << *db << "\n";
+    }
     result.exit_code =
         report.exit_code == 0 ? core::ExitCode::kOk : static_cast<core::ExitCode>(report.exit_code);
   });

@@ -16,3 +16,7 @@ if(TARGET crawlbench_mpi)
     CRAWLBENCH_MPIRUN="${MPIEXEC_EXECUTABLE}")
   add_dependencies(mpi_run_determinism_test crawlbench)
 endif()
+# The gate on real physics: the paper's and the fixed controller on the 0.40 m step, 8 seeded
+# trials each (about 30 s of CPU, 15 s on two cores).
+crawlbench_test(gate_command_test SOURCES gate_command_test.cpp LABEL integration)
+add_dependencies(gate_command_test crawlbench)

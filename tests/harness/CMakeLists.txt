@@ -43,3 +43,8 @@ if(TARGET crawlbench_mpi)
     CRAWLBENCH_MPIRUN="${MPIEXEC_EXECUTABLE}")
   add_dependencies(mpi_run_test synthetic_crawlbench)
 endif()
+# Significance tests on hand-computed values; the gate, junit.xml (schema and a JUnit
+# consumer: xmllint and python3-junitparser) and the SQLite history on synthetic runs.
+crawlbench_test(harness_significance_test SOURCES significance_test.cpp DEPS crawlbench::harness)
+crawlbench_test(harness_gate_test LABEL integration
+  SOURCES gate_test.cpp DEPS crawlbench_harness_testing)
