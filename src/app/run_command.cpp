@@ -117,7 +117,8 @@ void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactor
       throw;
     }
     std::signal(SIGINT, previous);
-    if (!db->empty() && !o.list && report.exit_code == 0) {
+    // Under --mpi only rank 0 has an output folder: the other ranks' reports leave it empty.
+    if (!db->empty() && !o.list && report.exit_code == 0 && !report.output_dir.empty()) {
       harness::History history(*db);
       const int64_t run_id = history.append_run(report.output_dir);
       std::cerr << "history: run " << run_id << " in " << *db << "\n";
