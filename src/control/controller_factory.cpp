@@ -15,6 +15,26 @@ const std::vector<std::string>& controller_types() {
 ControllerConfig read_controller_config(const core::ConfigNode& root) {
   ControllerConfig config;
   root.allow("kind");
+  if (root.has("plugin") || root.has("command")) {
+    const bool plugin = root.has("plugin");
+    config.type = plugin ? "plugin" : "external";
+    if (plugin && root.has("command"))
+      root.error_at("command", "give plugin: or command:, not both");
+    if (root.has("type")) root.error_at("type", "a " + config.type + " controller takes no type:");
+    root.read("control_rate_hz", config.control_rate_hz, core::Range::left_open(0.0, 1000.0));
+    if (plugin) {
+      PluginSpec spec;
+      std::string path;
+      root.read("plugin", path);
+      if (path.empty()) root.error_at("plugin", "must be the path of a shared library");
+      spec.path = path;
+      spec.params = read_controller_params(root.child("params"));
+      config.params = std::move(spec);
+    } else {
+      config.params = read_external_spec(root);
+    }
+    return config;
+  }
   if (!root.require("type")) return config;
   root.read_choice("type", config.type, controller_types());
   if (config.type == "fixed") {
@@ -28,6 +48,11 @@ ControllerConfig read_controller_config(const core::ConfigNode& root) {
 }
 
 std::unique_ptr<FlipperController> make_controller(const ControllerConfig& config) {
+  if (std::holds_alternative<PluginSpec>(config.params) ||
+      std::holds_alternative<ExternalSpec>(config.params)) {
+    throw core::InputError("a " + config.type +
+                           " controller is built with instantiate_controller(), not as a built-in");
+  }
   if (const auto* p = std::get_if<FixedParams>(&config.params)) {
     return std::make_unique<FixedController>(*p);
   }
@@ -59,6 +84,16 @@ std::unique_ptr<FlipperController> make_controller(std::string_view type) {
   return make_controller(config);
 }
 
+std::unique_ptr<api::Controller> instantiate_controller(const ControllerConfig& config) {
+  if (const auto* p = std::get_if<PluginSpec>(&config.params)) {
+    return std::make_unique<PluginController>(PluginLibrary::open(p->path), p->params);
+  }
+  if (const auto* p = std::get_if<ExternalSpec>(&config.params)) {
+    return std::make_unique<ExternalController>(*p);
+  }
+  return std::make_unique<BuiltinController>(make_controller(config));
+}
+
 core::Catalog catalog() {
   return {
       {"controller", "kanazawa2025",
@@ -69,6 +104,12 @@ core::Catalog catalog() {
        "synchronised, no roll control"},
       {"controller", "fixed", "constant flipper angles (angles_deg, LF LB RF RB)"},
       {"controller", "imu_leveling", "posture from the IMU alone: flippers level pitch and roll"},
+      {"controller", "plugin",
+       "your own: {plugin: libmine.so, params: {...}}, a shared library built against "
+       "crawlbench/controller.hpp"},
+      {"controller", "external",
+       "your own: {command: [python3, mine.py], params: {...}}, a program speaking JSON lines "
+       "on stdin/stdout"},
       {"command source", "constant", "a constant (v, omega)"},
       {"command source", "schedule", "piecewise constant (v, omega) segments in time"},
       {"command source", "pure_pursuit",

@@ -70,6 +70,8 @@ TrialSetup read_setup(const core::ConfigNode& root) {
     setup.controller = control::read_controller_config(controller);
     if (const auto* k = std::get_if<control::KanazawaParams>(&setup.controller->params)) {
       setup.control_rate_hz = k->pose_control.control_rate_hz;
+    } else if (setup.controller->type == "plugin" || setup.controller->type == "external") {
+      setup.control_rate_hz = setup.controller->control_rate_hz;
     }
   }
   if (root.has("command")) setup.command = control::read_command_params(root.child("command"));
@@ -91,6 +93,23 @@ TrialSetup read_setup(const core::ConfigNode& root) {
     setup.map_source = sensors::read_map_source_config(map_source);
   }
   return setup;
+}
+
+/// The trial's controller behind the public API. A plugin's path is resolved like the suite's
+/// data paths; an external controller runs in the suite's folder.
+std::unique_ptr<api::Controller> make_trial_controller(const TrialSetup& setup,
+                                                       const fs::path& suite_dir) {
+  if (!setup.controller) {
+    return std::make_unique<control::BuiltinController>(
+        control::make_controller(setup.controller_type));
+  }
+  control::ControllerConfig config = *setup.controller;
+  if (auto* plugin = std::get_if<control::PluginSpec>(&config.params)) {
+    plugin->path = resolve_data_path(plugin->path, suite_dir);
+  } else if (auto* external = std::get_if<control::ExternalSpec>(&config.params)) {
+    external->working_directory = fs::absolute(suite_dir);
+  }
+  return control::instantiate_controller(config);
 }
 
 /// A copy of `model` with every mass and inertia scaled (a heavier or lighter payload).
@@ -257,27 +276,39 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
       setup.map_source, lidar, [&oracle](double x, double y) { return oracle.height_at(x, y); });
   sensors::Imu imu(setup.imu, imu_rng);
 
-  std::unique_ptr<control::FlipperController> controller =
-      setup.controller ? control::make_controller(*setup.controller)
-                       : control::make_controller(setup.controller_type);
   std::unique_ptr<control::CommandSource> command = control::make_command_source(setup.command);
-  control::Kinematics kinematics;
+  // The controller's view of the robot (public API types: every controller, built-in, plugin
+  // or external, is driven through crawlbench/controller.hpp).
+  api::Kinematics kinematics{};
   kinematics.body_length_m = model.config.kinematics.l_b_m;
   kinematics.body_width_m = model.config.kinematics.w_b_m;
   kinematics.flipper_length_m = model.config.kinematics.l_f_m;
   kinematics.flipper_width_m = model.config.kinematics.w_f_m;
   kinematics.pulley_radius_m = model.config.kinematics.r_p_m;
-  kinematics.joint_centre_R = flipper_joint_centre_R(model, X_RL_all);
+  const core::Vec3 joint_centre_R = flipper_joint_centre_R(model, X_RL_all);
+  for (int i = 0; i < 3; ++i) kinematics.joint_centre_R[i] = joint_centre_R[i];
 
   MetricsConfig metrics_config = trial.metrics;
   metrics_config.robot_mass_kg = world.robot_mass_kg();
   MetricsObserver observer(trial.success, metrics_config, context.record_trajectory);
 
+  // A controller that fails (an external child that exits, hangs or prints garbage, a plugin
+  // that throws) ends this trial as `error` with its reason; the batch goes on.
+  std::unique_ptr<api::Controller> controller;
+  try {
+    controller = make_trial_controller(setup, suite_dir_);
+    controller->reset();
+  } catch (const control::ControllerError& e) {
+    observer.fail(e.what());
+    return result_from_observer(observer, context.record_trajectory);
+  }
+
   const int steps_per_tick =
       std::max(1, static_cast<int>(std::lround(1.0 / setup.control_rate_hz / world.dt_s())));
   std::vector<core::Pose> X_WL;  // link poses, reused every tick and step
   StepSample sample;  // reused every step: no allocation in the loop once contacts have grown
-  control::ControlOutput output;
+  api::TickOutput output{};
+  control::FlipperArray joint_targets{};
   std::string mode;
   try {
     while (!observer.done()) {
@@ -303,23 +334,38 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
       const core::PointCloud cloud = map_source->update({t, X_WR, scene.get()}, map_rng);
       const sensors::ImuReading reading = imu.read(X_WR, world.twist().w_W, t, imu_rng);
       const std::array<sim::JointState, 4> joints = world.flipper_states();
-      control::ControlInput input;
+      api::TickInput input{};
       input.time_s = t;
-      input.cloud = &cloud;
+      // (n x 3) doubles: Eigen's Vector3d is three packed doubles, a std::vector of them one
+      // contiguous array.
+      static_assert(sizeof(core::Vec3) == 3 * sizeof(double));
+      input.cloud_xyz_R = cloud.points_R.empty() ? nullptr : cloud.points_R.front().data();
+      input.cloud_size = cloud.points_R.size();
+      input.cloud_stamp_s = cloud.stamp_s;
       input.roll_rad = reading.roll_rad;
       input.pitch_rad = reading.pitch_rad;
+      for (int i = 0; i < 3; ++i) input.angular_velocity_R[i] = reading.omega_R[i];
       for (int f = 0; f < 4; ++f) {
         input.joint_angles_rad[f] = joints[f].angle_rad;
         input.joint_velocities_radps[f] = joints[f].velocity_radps;
       }
       // The command source steers on the simulation's pose: ideal odometry, documented.
-      input.command = command->command(t, X_WR);
+      const control::VelocityCommand velocity = command->command(t, X_WR);
+      input.command_v_mps = velocity.v_mps;
+      input.command_omega_radps = velocity.omega_radps;
       input.kinematics = &kinematics;
-      output = controller->tick(input);
-      world.set_flipper_targets(output.joint_targets_rad);
-      world.set_velocity_command(output.belt_speed_override_mps.value_or(input.command.v_mps),
-                                 input.command.omega_radps);
-      mode = std::string(control::mode_name(output.mode));
+      output = api::TickOutput{};
+      try {
+        controller->tick(input, output);
+      } catch (const control::ControllerError& e) {
+        observer.fail(e.what());
+        break;
+      }
+      for (int f = 0; f < 4; ++f) joint_targets[f] = output.joint_targets_rad[f];
+      world.set_flipper_targets(joint_targets);
+      world.set_velocity_command(output.has_belt_speed ? output.belt_speed_mps : velocity.v_mps,
+                                 velocity.omega_radps);
+      mode = output.mode != nullptr ? output.mode : "none";
 
       for (int k = 0; k < steps_per_tick && !observer.done(); ++k) {
         world.step();
@@ -333,7 +379,7 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
         sample.p_WCm = centre_of_mass_W(model, X_WL);
         for (int f = 0; f < 4; ++f) {
           sample.joint_angle_rad[f] = state[f].angle_rad;
-          sample.joint_target_rad[f] = output.joint_targets_rad[f];
+          sample.joint_target_rad[f] = joint_targets[f];
           sample.joint_torque_Nm[f] = state[f].torque_Nm;
           sample.joint_velocity_radps[f] = state[f].velocity_radps;
         }

@@ -80,9 +80,69 @@ TEST(Catalog, ListsEveryControllerAndCommandSource) {
     if (e.category == "command source") commands.insert(e.name);
     EXPECT_FALSE(e.description.empty());
   }
-  EXPECT_EQ(controllers,
-            std::set<std::string>(controller_types().begin(), controller_types().end()));
+  std::set<std::string> expected(controller_types().begin(), controller_types().end());
+  expected.insert({"plugin", "external"});  // the user's own, through the public API
+  EXPECT_EQ(controllers, expected);
   EXPECT_EQ(commands, (std::set<std::string>{"constant", "schedule", "pure_pursuit"}));
+}
+
+ControllerConfig read_inline(const std::string& yaml) {
+  auto document = core::ConfigDocument::load_string(yaml, "inline");
+  ControllerConfig config = read_controller_config(document->root());
+  document->finish();
+  return config;
+}
+
+TEST(ControllerConfig, PluginBlockPassesItsParamsThroughAsJsonAndFlatPairs) {
+  const ControllerConfig config = read_inline(
+      "plugin: lib/libmine.so\ncontrol_rate_hz: 10\n"
+      "params: {gain: 1.5, name: \"x y\", on: true, angles: [1, -2.5], nested: {k: 3}}\n");
+  EXPECT_EQ(config.type, "plugin");
+  EXPECT_EQ(config.control_rate_hz, 10.0);
+  const auto& spec = std::get<PluginSpec>(config.params);
+  EXPECT_EQ(spec.path, "lib/libmine.so");
+  EXPECT_EQ(spec.params.json,
+            R"({"gain":1.5,"name":"x y","on":true,"angles":[1,-2.5],"nested":{"k":3}})");
+  using Pairs = std::vector<std::pair<std::string, std::string>>;
+  EXPECT_EQ(spec.params.flat, (Pairs{{"gain", "1.5"},
+                                     {"name", "x y"},
+                                     {"on", "true"},
+                                     {"angles.0", "1"},
+                                     {"angles.1", "-2.5"},
+                                     {"nested.k", "3"}}));
+}
+
+TEST(ControllerConfig, CommandBlockReadsTheExternalSpec) {
+  const ControllerConfig config =
+      read_inline("command: [python3, mine.py, --fast]\ntick_timeout_s: 0.25\n");
+  EXPECT_EQ(config.type, "external");
+  const auto& spec = std::get<ExternalSpec>(config.params);
+  EXPECT_EQ(spec.command, (std::vector<std::string>{"python3", "mine.py", "--fast"}));
+  EXPECT_EQ(spec.tick_timeout_s, 0.25);
+  EXPECT_EQ(spec.startup_timeout_s, 10.0);
+  EXPECT_EQ(spec.params.json, "{}");
+}
+
+TEST(ControllerConfig, BadUserControllerBlocksAreRefusedWithTheirKey) {
+  EXPECT_THROW(read_inline("plugin: a.so\ncommand: [x]\n"), core::ConfigError);
+  EXPECT_THROW(read_inline("command: []\n"), core::ConfigError);
+  EXPECT_THROW(read_inline("command: [x]\ntick_timeout_s: 0\n"), core::ConfigError);
+  EXPECT_THROW(read_inline("plugin: a.so\ntype: fixed\n"), core::ConfigError);
+  EXPECT_THROW(read_inline("plugin: a.so\nparams: [1, 2]\n"), core::ConfigError);
+  EXPECT_THROW(read_inline("plugin: a.so\nparms: {}\n"), core::ConfigError);  // misspelt
+  try {
+    read_inline("command: [x]\ntick_timeout_s: -1\n");
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("tick_timeout_s"), std::string::npos) << e.what();
+  }
+}
+
+TEST(InstantiateController, BuiltinsGoThroughThePublicInterface) {
+  for (const std::string& type : controller_types()) {
+    ControllerConfig config = core::read_config_file(config_path(type), read_controller_config);
+    std::unique_ptr<api::Controller> controller = instantiate_controller(config);
+    EXPECT_EQ(std::string(controller->name()), type);
+  }
 }
 
 }  // namespace

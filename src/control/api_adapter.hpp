@@ -1,0 +1,63 @@
+#pragma once
+/// The bridge between the control layer and the public controller API
+/// (src/api/crawlbench/controller.hpp): the built-in controllers wrapped as api::Controller,
+/// the checks every controller's output passes, and plugin parameters read from YAML.
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "control/controller.hpp"
+#include "core/config_reader.hpp"
+#include "crawlbench/controller.hpp"
+
+namespace crawlbench::control {
+
+/// A controller failed during a trial (a plugin threw, an external process died, hung or
+/// answered garbage, an output was not finite). The harness ends that trial as `error` with
+/// what() as its message; other trials go on.
+class ControllerError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A `params:` block passed through to a plugin or an external controller.
+struct ControllerParams {
+  std::string json = "{}";  ///< the block as a JSON object
+  /// Flattened scalars ("a.b", "list.0"), in document order, values as written.
+  std::vector<std::pair<std::string, std::string>> flat;
+};
+/// Reads any YAML map (or nothing) as ControllerParams; every key is accepted (the plugin
+/// checks its own). Scalars that read as numbers or true/false become JSON numbers/booleans.
+ControllerParams read_controller_params(const core::ConfigNode& node);
+
+/// api::Kinematics from the control layer's.
+api::Kinematics to_api(const Kinematics& k);
+/// control::Kinematics from the API's.
+Kinematics from_api(const api::Kinematics& k);
+
+/// Throws ControllerError when a target is not finite, the belt speed is not finite or the
+/// mode label is not 1-63 printable ASCII characters. `who` names the controller.
+void check_output(const api::TickOutput& output, const std::string& who);
+
+/// A built-in controller (control::FlipperController) behind the public API, so that the
+/// harness drives every controller the same way. The cloud is copied into a buffer reused
+/// across ticks (the built-ins take core::PointCloud); the control bench measures the cost.
+class BuiltinController final : public api::Controller {
+ public:
+  explicit BuiltinController(std::unique_ptr<FlipperController> inner);
+  const char* name() const override { return name_.c_str(); }
+  void reset() override { inner_->reset(); }
+  void tick(const api::TickInput& input, api::TickOutput& output) override;
+  /// The wrapped controller's last full output (introspection included).
+  const ControlOutput& last_output() const { return last_; }
+
+ private:
+  std::unique_ptr<FlipperController> inner_;
+  std::string name_;
+  core::PointCloud cloud_;  // reused: no allocation once it has grown
+  ControlOutput last_;
+};
+
+}  // namespace crawlbench::control
