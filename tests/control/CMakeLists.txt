@@ -4,3 +4,17 @@ crawlbench_test(kanazawa_controller_test SOURCES kanazawa_controller_test.cpp DE
 crawlbench_test(controller_factory_test SOURCES controller_factory_test.cpp DEPS crawlbench::control)
 crawlbench_test(baselines_test SOURCES baselines_test.cpp DEPS crawlbench::control)
 crawlbench_test(command_source_test SOURCES command_source_test.cpp DEPS crawlbench::control)
+
+# The controller API: plugins (the example plugin built here as a module, plus one claiming
+# another API version) and external processes.
+add_library(leveling_plugin_module MODULE ${PROJECT_SOURCE_DIR}/tests/examples/plugin/leveling_plugin.cpp)
+target_link_libraries(leveling_plugin_module PRIVATE crawlbench::controller_api crawlbench_options)
+set_target_properties(leveling_plugin_module PROPERTIES CXX_VISIBILITY_PRESET hidden)
+add_library(wrong_version_plugin MODULE plugins/wrong_version_plugin.cpp)
+crawlbench_test(plugin_controller_test SOURCES plugin_controller_test.cpp DEPS crawlbench::control)
+add_dependencies(plugin_controller_test leveling_plugin_module wrong_version_plugin)
+target_compile_definitions(plugin_controller_test PRIVATE
+  LEVELING_PLUGIN="$<TARGET_FILE:leveling_plugin_module>"
+  WRONG_VERSION_PLUGIN="$<TARGET_FILE:wrong_version_plugin>")
+crawlbench_test(external_controller_test SOURCES external_controller_test.cpp LABEL integration
+  DEPS crawlbench::control)

@@ -1,0 +1,162 @@
+// The external-process controller on hand-made inputs: the example Python controller, the
+// protocol's failure modes (a child that exits, hangs past the limit, prints garbage or the
+// wrong shape), process reuse per thread and restart after a failure.
+
+#include "control/external_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "control/baselines.hpp"
+
+namespace crawlbench::control {
+namespace {
+
+const std::string kSource = CRAWLBENCH_SOURCE_DIR;
+const std::string kExample = kSource + "/tests/examples/external/leveling_controller.py";
+const std::string kMisbehaving = kSource + "/tests/control/external/misbehaving.py";
+// Debian's interpreter: a pyenv shim on PATH may take a second to start (DESIGN.md).
+const std::string kPython = "/usr/bin/python3";
+
+ExternalSpec spec_of(std::vector<std::string> command, double tick_timeout_s = 1.0) {
+  ExternalSpec spec;
+  spec.command = std::move(command);
+  spec.tick_timeout_s = tick_timeout_s;
+  return spec;
+}
+
+/// A tilted robot: pitch nose up, left side up, so the leveling rule moves every flipper.
+api::TickInput input_at(double t, const api::Kinematics& k) {
+  api::TickInput in{};
+  in.time_s = t;
+  in.roll_rad = 0.1 * std::sin(t);
+  in.pitch_rad = -0.2 + 0.05 * t;
+  in.command_v_mps = 0.2;
+  in.kinematics = &k;
+  return in;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ControllerError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(ExternalController, ExampleMatchesTheBuiltinImuLevelingBitForBit) {
+  const api::Kinematics k = to_api(Kinematics{});
+  ExternalController external(spec_of({kPython, kExample}));
+  EXPECT_EQ(std::string(external.name()), "leveling_controller.py");
+  BuiltinController builtin(std::make_unique<ImuLevelingController>(ImuLevelingParams{}));
+  for (int trial = 0; trial < 2; ++trial) {  // reset() starts the second trial afresh
+    external.reset();
+    builtin.reset();
+    for (int i = 0; i < 40; ++i) {
+      const api::TickInput in = input_at(0.05 * i, k);
+      api::TickOutput a{}, b{};
+      external.tick(in, a);
+      builtin.tick(in, b);
+      for (int f = 0; f < 4; ++f) EXPECT_EQ(a.joint_targets_rad[f], b.joint_targets_rad[f]);
+      EXPECT_EQ(a.mode, nullptr);
+    }
+  }
+}
+
+TEST(ExternalController, ParamsReachTheChildAndBadOnesEndTheTrialWithItsMessage) {
+  const api::Kinematics k = to_api(Kinematics{});
+  ExternalSpec spec = spec_of({kPython, kExample});
+  spec.params.json = R"({"label_modes": true, "gain_per_s": 3.0})";
+  ExternalController labelled(spec);
+  labelled.reset();
+  api::TickOutput out{};
+  labelled.tick(input_at(0.0, k), out);
+  ASSERT_NE(out.mode, nullptr);
+  EXPECT_STREQ(out.mode, "leveling");
+
+  spec.params.json = R"({"gian_per_s": 3.0})";
+  ExternalController misspelt(spec);
+  const std::string message = error_of([&] { misspelt.reset(); });
+  EXPECT_NE(message.find("unknown parameter(s): gian_per_s"), std::string::npos) << message;
+}
+
+TEST(ExternalController, OneChildPerThreadIsReusedAcrossTrials) {
+  int first_pid = -1;
+  {
+    ExternalController a(spec_of({kPython, kExample}));
+    first_pid = a.pid();
+    EXPECT_GT(first_pid, 0);
+  }
+  ExternalController b(spec_of({kPython, kExample}));
+  EXPECT_EQ(b.pid(), first_pid);
+  // A second controller while the first is in use gets its own child.
+  ExternalController c(spec_of({kPython, kExample}));
+  EXPECT_NE(c.pid(), first_pid);
+}
+
+struct Misbehaviour {
+  const char* how;
+  const char* reason;  ///< expected in the error message
+};
+
+class ExternalFailure : public ::testing::TestWithParam<Misbehaviour> {};
+
+TEST_P(ExternalFailure, EndsTheTrialWithAClearReasonAndTheNextTrialStartsAFreshChild) {
+  const api::Kinematics k = to_api(Kinematics{});
+  const ExternalSpec spec = spec_of({kPython, kMisbehaving, GetParam().how, "0.5"}, 0.3);
+  int pid = -1;
+  const auto start = std::chrono::steady_clock::now();
+  {
+    ExternalController controller(spec);
+    pid = controller.pid();
+    controller.reset();
+    api::TickOutput out{};
+    controller.tick(input_at(0.0, k), out);  // before 0.5 s it behaves
+    EXPECT_STREQ(out.mode, "fine");
+    const std::string message = error_of([&] { controller.tick(input_at(0.6, k), out); });
+    EXPECT_NE(message.find(GetParam().reason), std::string::npos) << message;
+    EXPECT_NE(message.find("tick at t = 0.600 s"), std::string::npos) << message;
+    EXPECT_NE(message.find("misbehaving.py"), std::string::npos) << message;
+    // Later calls in the failed trial fail at once.
+    EXPECT_NE(error_of([&] { controller.tick(input_at(0.65, k), out); }).find("failed earlier"),
+              std::string::npos);
+  }
+  // The hang was cut at the limit (0.3 s), not at the child's 30 s sleep.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+  ExternalController next(spec);
+  EXPECT_NE(next.pid(), pid);
+  next.reset();
+  api::TickOutput out{};
+  next.tick(input_at(0.0, k), out);
+  EXPECT_STREQ(out.mode, "fine");
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Protocol, ExternalFailure,
+    ::testing::Values(Misbehaviour{"exit", "exited with status 3 without replying"},
+                      Misbehaviour{"sleep",
+                                   "did not reply to tick at t = 0.600 s within 0.300 s "
+                                   "(tick_timeout_s); killed it"},
+                      Misbehaviour{"garbage", "with invalid JSON 'this is not json'"},
+                      Misbehaviour{"shape", "no \"targets_rad\" list of 4 numbers"}),
+    [](const auto& test) { return std::string(test.param.how); });
+
+TEST(ExternalController, AProgramThatCannotStartOrSpeaksAnotherProtocolIsRefused) {
+  EXPECT_NE(error_of([] {
+              ExternalController c(spec_of({"/nonexistent/controller"}));
+            }).find("cannot start it"),
+            std::string::npos);
+  const std::string message = error_of([] {
+    ExternalController c(spec_of({kPython, "-c",
+                                  "import sys; sys.stdin.readline(); "
+                                  "print('{\"type\": \"hello\", \"protocol\": 7}', flush=True)"}));
+  });
+  EXPECT_NE(message.find("speaks protocol 7; this crawlbench speaks protocol 1"), std::string::npos)
+      << message;
+}
+
+}  // namespace
+}  // namespace crawlbench::control
