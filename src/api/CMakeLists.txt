@@ -16,7 +16,8 @@ set(CRAWLBENCH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/crawlbench)
 install(EXPORT crawlbench-targets NAMESPACE crawlbench:: DESTINATION ${CRAWLBENCH_CMAKE_DIR})
 include(CMakePackageConfigHelpers)
 configure_package_config_file(crawlbench-config.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/crawlbench-config.cmake INSTALL_DESTINATION ${CRAWLBENCH_CMAKE_DIR})
+  ${CMAKE_CURRENT_BINARY_DIR}/crawlbench-config.cmake INSTALL_DESTINATION ${CRAWLBENCH_CMAKE_DIR}
+  PATH_VARS CMAKE_INSTALL_BINDIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/crawlbench-config-version.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/crawlbench-config.cmake

@@ -18,3 +18,9 @@ target_compile_definitions(plugin_controller_test PRIVATE
   WRONG_VERSION_PLUGIN="$<TARGET_FILE:wrong_version_plugin>")
 crawlbench_test(external_controller_test SOURCES external_controller_test.cpp LABEL integration
   DEPS crawlbench::control)
+# Acceptance: the example plugin built out of tree against `cmake --install` of this build,
+# and the example Python controller, give the built-in's records (CLI runs, a few seconds).
+crawlbench_test(plugin_example_test SOURCES plugin_example_test.cpp LABEL integration
+  DEPS nlohmann_json::nlohmann_json)
+add_dependencies(plugin_example_test crawlbench)
+target_compile_definitions(plugin_example_test PRIVATE CRAWLBENCH_BUILD_DIR="${PROJECT_BINARY_DIR}")
