@@ -24,3 +24,6 @@ crawlbench_test(plugin_example_test SOURCES plugin_example_test.cpp LABEL integr
   DEPS nlohmann_json::nlohmann_json)
 add_dependencies(plugin_example_test crawlbench)
 target_compile_definitions(plugin_example_test PRIVATE CRAWLBENCH_BUILD_DIR="${PROJECT_BINARY_DIR}")
+crawlbench_test(external_suite_test SOURCES external_suite_test.cpp LABEL integration
+  DEPS nlohmann_json::nlohmann_json)
+add_dependencies(external_suite_test crawlbench)
