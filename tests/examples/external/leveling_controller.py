@@ -15,6 +15,8 @@ with σ_f = +1 front / −1 rear, λ_f = +1 left / −1 right, a deadband on the
 targets clamped to the joint limits. Params (YAML `params:`): gain_per_s, leak_per_s,
 deadband_deg, nominal_deg, joint_limit_deg, and label_modes (true: report "leveling" while a
 tilt beyond the deadband is being corrected, "level" otherwise, for metrics.time_in_mode_s).
+With the argument --cloud it asks for the point cloud too (it does not use it: the control
+bench measures what receiving it costs).
 """
 
 import json
@@ -77,7 +79,10 @@ def main():
         msg = json.loads(line)
         kind = msg.get("type")
         if kind == "hello":
-            send({"type": "hello", "protocol": PROTOCOL, "name": "leveling_controller.py"})
+            hello = {"type": "hello", "protocol": PROTOCOL, "name": "leveling_controller.py"}
+            if "--cloud" in sys.argv[1:]:
+                hello["inputs"] = ["cloud"]
+            send(hello)
         elif kind == "reset":
             try:
                 controller = Leveling(msg.get("params", {}))
