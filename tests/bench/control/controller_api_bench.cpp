@@ -137,7 +137,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const std::string family = name.substr(0, name.find('_', 3));  // BM_Leveling, BM_Kanazawa
       const auto direct = times_.find(family + "_Direct");
       if (direct == times_.end() || direct->second <= 0) continue;
-      std::printf("  %-46s %10.2f us  %9.1fx\n", name.c_str(), time, time / direct->second);
+      std::printf("  %-46s %10.2f us  %9.1fx  overhead %+10.2f us\n", name.c_str(), time,
+                  time / direct->second, time - direct->second);
     }
   }
 
