@@ -130,6 +130,14 @@ class ExternalProcess {
   }
 
   const std::string& key() const { return key_; }
+
+  /// False when the child has closed its end (it exited while idle between trials).
+  bool alive() {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, 0) <= 0) return true;
+    char byte = 0;
+    return ::recv(fd_, &byte, 1, MSG_PEEK | MSG_DONTWAIT) != 0;
+  }
   int pid() const { return pid_; }
 
   /// Kills the child at once (it hung or misbehaved) and reaps it.
@@ -274,8 +282,10 @@ ExternalController::ExternalController(ExternalSpec spec) : spec_(std::move(spec
   auto& pool = idle_processes();
   for (auto it = pool.begin(); it != pool.end(); ++it) {
     if ((*it)->key() == key) {
-      process_ = std::move(*it);
+      std::unique_ptr<ExternalProcess> idle = std::move(*it);
       pool.erase(it);
+      // A child that ended while idle is not this trial's failure: start a new one.
+      if (idle->alive()) process_ = std::move(idle);
       break;
     }
   }

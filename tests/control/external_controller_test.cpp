@@ -5,6 +5,7 @@
 #include "control/external_controller.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -95,6 +96,36 @@ TEST(ExternalController, OneChildPerThreadIsReusedAcrossTrials) {
   // A second controller while the first is in use gets its own child.
   ExternalController c(spec_of({kPython, kExample}));
   EXPECT_NE(c.pid(), first_pid);
+}
+
+TEST(ExternalController, AChildThatEndedWhileIdleIsReplacedWithoutFailingTheNextTrial) {
+  // A controller that exits right after replying to its first tick.
+  const std::string script =
+      "import json, sys\n"
+      "for line in sys.stdin:\n"
+      "    m = json.loads(line)\n"
+      "    if m['type'] == 'hello': print(json.dumps({'type': 'hello', 'protocol': 1}), "
+      "flush=True)\n"
+      "    elif m['type'] == 'reset': print(json.dumps({'type': 'ready'}), flush=True)\n"
+      "    else:\n"
+      "        print(json.dumps({'targets_rad': [0, 0, 0, 0]}), flush=True)\n"
+      "        sys.exit(0)\n";
+  const api::Kinematics k = to_api(Kinematics{});
+  const ExternalSpec spec = spec_of({kPython, "-c", script});
+  int pid = -1;
+  {
+    ExternalController first(spec);
+    pid = first.pid();
+    first.reset();
+    api::TickOutput out{};
+    first.tick(input_at(0.0, k), out);
+  }
+  ::usleep(200000);  // let it exit
+  ExternalController second(spec);
+  EXPECT_NE(second.pid(), pid);
+  second.reset();
+  api::TickOutput out{};
+  second.tick(input_at(0.0, k), out);
 }
 
 struct Misbehaviour {
