@@ -1,7 +1,8 @@
 // Acceptance of the plugin API (issue 10): the example plugin, built as a separate CMake
 // project against the *installed* header and package config (as a user would), runs a suite
 // and gives the same trial records as the same rule built in (imu_leveling) — and so does the
-// example Python controller over the JSON-lines protocol, in isolated worker processes.
+// example Python controller over the JSON-lines protocol, in isolated worker processes and with
+// one child reused across trials.
 
 #include <gtest/gtest.h>
 
@@ -61,6 +62,11 @@ TEST(PluginExample, BuiltOutOfTreeAgainstTheInstallGivesTheBuiltinRecords) {
        "{command: [/usr/bin/python3, " + kSource +
            "/tests/examples/external/leveling_controller.py], params: " + params + "}",
        "-j 2 --isolate"},
+      // One worker: both trials on one child, the second after a `reset`.
+      {"external_reused",
+       "{command: [/usr/bin/python3, " + kSource +
+           "/tests/examples/external/leveling_controller.py], params: " + params + "}",
+       "-j 1"},
   };
   std::map<std::string, std::map<std::string, nlohmann::json>> records;
   for (const Run& run : runs) {
@@ -95,6 +101,7 @@ TEST(PluginExample, BuiltOutOfTreeAgainstTheInstallGivesTheBuiltinRecords) {
   EXPECT_NE(records["builtin"]["step#0"]["metrics"], records["builtin"]["step#1"]["metrics"]);
   EXPECT_EQ(records["plugin"], records["builtin"]);
   EXPECT_EQ(records["external"], records["builtin"]);
+  EXPECT_EQ(records["external_reused"], records["builtin"]);
 }
 
 }  // namespace
