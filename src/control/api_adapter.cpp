@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 namespace crawlbench::control {
@@ -108,6 +109,49 @@ void check_output(const api::TickOutput& output, const std::string& who) {
                             " characters (1-63 allowed)");
     }
   }
+}
+
+ElevationMapParams read_elevation_map_params(const core::ConfigNode& node) {
+  ElevationMapParams p;
+  if (!node.exists()) return p;
+  node.read("half_length_x_m", p.half_length_x_m, core::Range::left_open(0.0, 10.0));
+  node.read("half_width_y_m", p.half_width_y_m, core::Range::left_open(0.0, 10.0));
+  node.read("resolution_m", p.resolution_m, core::Range::closed(0.005, 1.0));
+  return p;
+}
+
+ElevationMapBuilder::ElevationMapBuilder(ElevationMapParams params) : params_(params) {
+  const long cx = std::lround(params_.half_length_x_m / params_.resolution_m);
+  const long cy = std::lround(params_.half_width_y_m / params_.resolution_m);
+  map_.cells_x = static_cast<std::size_t>(2 * cx + 1);
+  map_.cells_y = static_cast<std::size_t>(2 * cy + 1);
+  map_.resolution_m = params_.resolution_m;
+  map_.x0_m = -static_cast<double>(cx) * params_.resolution_m;
+  map_.y0_m = -static_cast<double>(cy) * params_.resolution_m;
+  heights_.assign(map_.cells_x * map_.cells_y, 0.0);
+  map_.heights_m = heights_.data();
+}
+
+const api::ElevationMap* ElevationMapBuilder::build(const api::TickInput& in) {
+  if (in.cloud_xyz_R == nullptr) return nullptr;
+  std::fill(heights_.begin(), heights_.end(), std::numeric_limits<double>::quiet_NaN());
+  // R_BR = Ry(pitch)·Rx(roll): B shares R's yaw, only the IMU's tilt is undone, as in
+  // perception::to_base_frame (§4.2.1); the origin is the joint centre O.
+  const core::Mat3 R_BR = core::rot_y(in.pitch_rad) * core::rot_x(in.roll_rad);
+  const double* o = in.kinematics->joint_centre_R;
+  const core::Vec3 p_RO_R(o[0], o[1], o[2]);
+  const double a = map_.resolution_m;
+  const long nx = static_cast<long>(map_.cells_x), ny = static_cast<long>(map_.cells_y);
+  for (size_t k = 0; k < in.cloud_size; ++k) {
+    const double* p = in.cloud_xyz_R + 3 * k;
+    const core::Vec3 p_B = R_BR * (core::Vec3(p[0], p[1], p[2]) - p_RO_R);
+    const long i = std::lround((p_B.x() - map_.x0_m) / a);
+    const long j = std::lround((p_B.y() - map_.y0_m) / a);
+    if (i < 0 || j < 0 || i >= nx || j >= ny) continue;
+    double& h = heights_[static_cast<size_t>(i * ny + j)];
+    if (!(h >= p_B.z())) h = p_B.z();  // NaN (empty) or lower: take this point
+  }
+  return &map_;
 }
 
 BuiltinController::BuiltinController(std::unique_ptr<FlipperController> inner)

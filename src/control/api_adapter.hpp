@@ -41,6 +41,32 @@ Kinematics from_api(const api::Kinematics& k);
 /// mode label is not 1-63 printable ASCII characters. `who` names the controller.
 void check_output(const api::TickOutput& output, const std::string& who);
 
+/// The extent of the elevation grid given to controllers that ask for it
+/// (`elevation_map:` in a plugin or external controller block). Defaults: the paper's map
+/// (Table 1: ±0.8 × ±0.4 m at 0.04 m).
+struct ElevationMapParams {
+  double half_length_x_m = 0.8;  ///< the grid spans ±this in x of B, m, in (0, 10]
+  double half_width_y_m = 0.4;   ///< the grid spans ±this in y of B, m, in (0, 10]
+  double resolution_m = 0.04;    ///< cell edge, m, in [0.005, 1]
+};
+/// Reads an `elevation_map:` block (every key optional).
+ElevationMapParams read_elevation_map_params(const core::ConfigNode& node);
+
+/// Builds api::ElevationMap from a tick's cloud, with buffers reused tick to tick. Cells are
+/// centred on B's origin: 2·round(half/resolution)+1 per axis (as perception's GridMap).
+class ElevationMapBuilder {
+ public:
+  explicit ElevationMapBuilder(ElevationMapParams params = {});
+  /// The grid of `input`'s cloud (roll, pitch and the joint centre from `input`), or null when
+  /// the tick has no cloud. Valid until the next call.
+  const api::ElevationMap* build(const api::TickInput& input);
+
+ private:
+  ElevationMapParams params_;
+  std::vector<double> heights_;
+  api::ElevationMap map_{};
+};
+
 /// A built-in controller (control::FlipperController) behind the public API, so that the
 /// harness drives every controller the same way. The cloud is copied into a buffer reused
 /// across ticks (the built-ins take core::PointCloud); the control bench measures the cost.

@@ -29,6 +29,7 @@ ControllerConfig read_controller_config(const core::ConfigNode& root) {
       if (path.empty()) root.error_at("plugin", "must be the path of a shared library");
       spec.path = path;
       spec.params = read_controller_params(root.child("params"));
+      spec.elevation_map = read_elevation_map_params(root.child("elevation_map"));
       config.params = std::move(spec);
     } else {
       config.params = read_external_spec(root);
@@ -86,7 +87,8 @@ std::unique_ptr<FlipperController> make_controller(std::string_view type) {
 
 std::unique_ptr<api::Controller> instantiate_controller(const ControllerConfig& config) {
   if (const auto* p = std::get_if<PluginSpec>(&config.params)) {
-    return std::make_unique<PluginController>(PluginLibrary::open(p->path), p->params);
+    return std::make_unique<PluginController>(PluginLibrary::open(p->path), p->params,
+                                              p->elevation_map);
   }
   if (const auto* p = std::get_if<ExternalSpec>(&config.params)) {
     return std::make_unique<ExternalController>(*p);

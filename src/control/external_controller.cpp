@@ -223,6 +223,7 @@ class ExternalProcess {
 
   std::string name = "external";
   bool wants_cloud = false;
+  bool wants_map = false;
 
  private:
   bool wait_for(short events, Clock::time_point deadline) {
@@ -271,6 +272,7 @@ ExternalSpec read_external_spec(const core::ConfigNode& node) {
     node.error_at("command", "must name a program (a non-empty list: [program, args...])");
   }
   spec.params = read_controller_params(node.child("params"));
+  spec.elevation_map = read_elevation_map_params(node.child("elevation_map"));
   node.read("tick_timeout_s", spec.tick_timeout_s, core::Range::left_open(0.0, 600.0));
   node.read("startup_timeout_s", spec.startup_timeout_s, core::Range::left_open(0.0, 600.0));
   return spec;
@@ -315,14 +317,17 @@ ExternalController::ExternalController(ExternalSpec spec) : spec_(std::move(spec
       for (const auto& input : *inputs) {
         if (input == "cloud") {
           process_->wants_cloud = true;
+        } else if (input == "elevation_map") {
+          process_->wants_map = true;
         } else {
-          fail("hello: unknown input " + input.dump() + " (known: \"cloud\")");
+          fail("hello: unknown input " + input.dump() + " (known: \"cloud\", \"elevation_map\")");
         }
       }
     }
   }
   name_ = process_->name;
   wants_cloud_ = process_->wants_cloud;
+  if (process_->wants_map) map_builder_.emplace(spec_.elevation_map);
 }
 
 ExternalController::~ExternalController() {
@@ -423,6 +428,27 @@ void ExternalController::tick(const api::TickInput& in, api::TickOutput& out) {
       for (size_t i = 0; i < in.cloud_size; ++i) {
         if (i > 0) m += ',';
         append_array(m, in.cloud_xyz_R + 3 * i, 3);
+      }
+      m += "]}";
+    }
+  }
+  if (map_builder_) {
+    m += ",\"elevation_map\":";
+    const api::ElevationMap* map = map_builder_->build(in);
+    if (map == nullptr) {
+      m += "null";
+    } else {
+      m += "{\"cells_x\":" + std::to_string(map->cells_x) +
+           ",\"cells_y\":" + std::to_string(map->cells_y) + ",\"resolution_m\":";
+      append_number(m, map->resolution_m);
+      m += ",\"x0_m\":";
+      append_number(m, map->x0_m);
+      m += ",\"y0_m\":";
+      append_number(m, map->y0_m);
+      m += ",\"heights_m\":[";  // one list per x row, null where no point fell
+      for (size_t i = 0; i < map->cells_x; ++i) {
+        if (i > 0) m += ',';
+        append_array(m, map->heights_m + i * map->cells_y, static_cast<int>(map->cells_y));
       }
       m += "]}";
     }

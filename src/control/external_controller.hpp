@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ inline constexpr int kExternalProtocolVersion = 1;
 struct ExternalSpec {
   std::vector<std::string> command;  ///< program and arguments (searched on PATH), non-empty
   ControllerParams params;           ///< sent with every `reset`
+  ElevationMapParams elevation_map;  ///< `elevation_map:`, for a child that asks for the grid
   double tick_timeout_s = 1.0;       ///< longest wait for one reply (tick or reset), s, in (0, 600]
   double startup_timeout_s = 10.0;   ///< longest wait for the `hello` reply, s, in (0, 600]
   /// The child's working directory (the harness sets the suite's folder); empty = ours.
@@ -57,6 +59,7 @@ class ExternalController final : public api::Controller {
   std::unique_ptr<ExternalProcess> process_;
   std::string name_ = "external";
   bool wants_cloud_ = false;
+  std::optional<ElevationMapBuilder> map_builder_;  // when the child asks for the grid
   std::string mode_;     // the last reply's mode label (TickOutput::mode points into it)
   std::string message_;  // reused request buffer
 };

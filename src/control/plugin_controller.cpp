@@ -58,7 +58,7 @@ PluginLibrary::~PluginLibrary() {
 }
 
 PluginController::PluginController(std::shared_ptr<PluginLibrary> library,
-                                   const ControllerParams& params)
+                                   const ControllerParams& params, ElevationMapParams elevation_map)
     : library_(std::move(library)), who_("controller plugin " + library_->path().string()) {
   std::vector<api::Param> entries;
   entries.reserve(params.flat.size());
@@ -71,6 +71,8 @@ PluginController::PluginController(std::shared_ptr<PluginLibrary> library,
         who_ + " refused its params: " +
         (error[0] != '\0' ? std::string(error) : std::string("no reason given")));
   }
+  inputs_ = instance_->inputs();
+  if (inputs_ & api::kInputElevationMap) map_builder_.emplace(elevation_map);
 }
 
 PluginController::~PluginController() {
@@ -86,8 +88,10 @@ void PluginController::reset() {
 }
 
 void PluginController::tick(const api::TickInput& input, api::TickOutput& output) {
+  api::TickInput in = input;
+  in.elevation_map = map_builder_ ? map_builder_->build(input) : nullptr;
   try {
-    instance_->tick(input, output);
+    instance_->tick(in, output);
   } catch (const std::exception& e) {
     throw ControllerError(who_ + ": tick() threw at t = " + std::to_string(input.time_s) +
                           " s: " + e.what());

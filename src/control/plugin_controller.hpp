@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "control/api_adapter.hpp"
@@ -15,6 +16,7 @@ namespace crawlbench::control {
 struct PluginSpec {
   std::filesystem::path path;  ///< the shared library; the harness resolves it like data paths
   ControllerParams params;
+  ElevationMapParams elevation_map;  ///< `elevation_map:`, for a plugin that asks for the grid
 };
 
 /// A loaded plugin library: its entry points, checked. Kept open while any of its controllers
@@ -49,10 +51,12 @@ class PluginController final : public api::Controller {
  public:
   /// Creates an instance with `params`; throws core::InputError with the plugin's message when
   /// it refuses them (e.g. "unknown parameter 'gian'").
-  PluginController(std::shared_ptr<PluginLibrary> library, const ControllerParams& params);
+  PluginController(std::shared_ptr<PluginLibrary> library, const ControllerParams& params,
+                   ElevationMapParams elevation_map = {});
   ~PluginController() override;
 
   const char* name() const override { return instance_->name(); }
+  unsigned inputs() const override { return inputs_; }
   void reset() override;
   void tick(const api::TickInput& input, api::TickOutput& output) override;
 
@@ -60,6 +64,8 @@ class PluginController final : public api::Controller {
   std::shared_ptr<PluginLibrary> library_;
   api::Controller* instance_ = nullptr;
   std::string who_;
+  unsigned inputs_ = api::kInputCloud;
+  std::optional<ElevationMapBuilder> map_builder_;  // when the plugin asks for the grid
 };
 
 }  // namespace crawlbench::control

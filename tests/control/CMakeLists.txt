@@ -27,3 +27,4 @@ target_compile_definitions(plugin_example_test PRIVATE CRAWLBENCH_BUILD_DIR="${P
 crawlbench_test(external_suite_test SOURCES external_suite_test.cpp LABEL integration
   DEPS nlohmann_json::nlohmann_json)
 add_dependencies(external_suite_test crawlbench)
+crawlbench_test(api_adapter_test SOURCES api_adapter_test.cpp DEPS crawlbench::control)

@@ -128,6 +128,43 @@ TEST(ExternalController, AChildThatEndedWhileIdleIsReplacedWithoutFailingTheNext
   second.tick(input_at(0.0, k), out);
 }
 
+TEST(ExternalController, AChildThatAsksForTheElevationMapGetsTheGrid) {
+  // Replies with what it received: grid size, the centre cell's height, the count of no-data
+  // cells, and whether a cloud came along (it must not: it asked for the map only).
+  const std::string script =
+      "import json, sys\n"
+      "for line in sys.stdin:\n"
+      "    m = json.loads(line)\n"
+      "    if m['type'] == 'hello': print(json.dumps({'type': 'hello', 'protocol': 1, "
+      "'inputs': ['elevation_map']}), flush=True)\n"
+      "    elif m['type'] == 'reset': print(json.dumps({'type': 'ready'}), flush=True)\n"
+      "    else:\n"
+      "        g = m['elevation_map']\n"
+      "        h = g['heights_m']\n"
+      "        nulls = sum(v is None for row in h for v in row)\n"
+      "        print(json.dumps({'targets_rad': [len(h), len(h[0]), h[len(h) // 2][len(h[0]) // "
+      "2], "
+      "nulls + 1000 * ('cloud' in m)]}), flush=True)\n";
+  const api::Kinematics k = to_api(Kinematics{});
+  ExternalSpec spec = spec_of({kPython, "-c", script});
+  spec.elevation_map.half_length_x_m = 0.2;
+  spec.elevation_map.half_width_y_m = 0.1;
+  spec.elevation_map.resolution_m = 0.1;  // 5 x 3 cells
+  ExternalController controller(spec);
+  controller.reset();
+  const std::vector<double> xyz = {0.0, 0.0, 0.25, 0.0, 0.0, -0.5, 0.19, 0.09, 1.0};
+  api::TickInput in = input_at(0.0, k);
+  in.roll_rad = in.pitch_rad = 0.0;
+  in.cloud_xyz_R = xyz.data();
+  in.cloud_size = 3;
+  api::TickOutput out{};
+  controller.tick(in, out);
+  EXPECT_EQ(out.joint_targets_rad[0], 5);
+  EXPECT_EQ(out.joint_targets_rad[1], 3);
+  EXPECT_EQ(out.joint_targets_rad[2], 0.25);  // the higher of the two points in the centre
+  EXPECT_EQ(out.joint_targets_rad[3], 13);    // 15 cells, 2 with points, no cloud sent
+}
+
 struct Misbehaviour {
   const char* how;
   const char* reason;  ///< expected in the error message

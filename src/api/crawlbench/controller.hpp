@@ -44,6 +44,25 @@ struct Kinematics {
   double joint_centre_R[3];  ///< centre of the four flipper joint axes, in R, m
 };
 
+/// A 2.5D elevation grid in frame B, built from the tick's cloud for controllers that ask for
+/// it (Controller::inputs()). B: origin at the centre of the flipper joint axes, R's heading,
+/// z up against gravity (the cloud turned by the IMU's roll and pitch). Each cell holds the
+/// highest point inside it.
+struct ElevationMap {
+  std::size_t cells_x;      ///< cells along x (odd: the middle cell is centred on B's origin)
+  std::size_t cells_y;      ///< cells along y (odd)
+  double resolution_m;      ///< cell edge, m
+  double x0_m;              ///< x of the centre of the cells i = 0 in B, m (= −half length)
+  double y0_m;              ///< y of the centre of the cells j = 0 in B, m (= −half width)
+  const double* heights_m;  ///< (cells_x x cells_y) z in B, m, at [i * cells_y + j]; NaN: no point
+};
+
+/// What a controller asks for besides the always-present fields (Controller::inputs()).
+enum Input : unsigned {
+  kInputCloud = 1u,         ///< TickInput::cloud_xyz_R (costs nothing for a plugin)
+  kInputElevationMap = 2u,  ///< TickInput::elevation_map (built per tick from the cloud)
+};
+
 /// Everything a controller gets at one tick. Pointers are valid during tick() only.
 struct TickInput {
   double time_s;  ///< simulation time of this tick, s (increasing within a trial)
@@ -60,6 +79,9 @@ struct TickInput {
   double command_v_mps;              ///< commanded forward speed along R's x, m/s
   double command_omega_radps;        ///< commanded yaw rate about R's z, rad/s, + turns left
   const Kinematics* kinematics;      ///< the robot's geometry; never null
+  /// The elevation grid of this tick's cloud when inputs() has kInputElevationMap, else null
+  /// (also null when there is no new cloud).
+  const ElevationMap* elevation_map;
 };
 
 /// What a controller returns at one tick. tick() receives it zeroed (mode null).
@@ -98,6 +120,9 @@ class Controller {
   virtual void reset() = 0;
   /// One control tick (20 Hz by default).
   virtual void tick(const TickInput& input, TickOutput& output) = 0;
+  /// Which optional inputs this controller wants: a bit set of Input. Asked once, after
+  /// construction.
+  virtual unsigned inputs() const { return kInputCloud; }
 };
 
 /// A strict view of a ParamBlock for plugin constructors: typed getters with defaults; the
@@ -158,7 +183,7 @@ constexpr std::uint32_t layout_tag() {
   return static_cast<std::uint32_t>(sizeof(void*)) * 1000000u +
          static_cast<std::uint32_t>(sizeof(TickInput)) * 1000u +
          static_cast<std::uint32_t>(sizeof(TickOutput) + sizeof(Kinematics) + sizeof(Param) +
-                                    sizeof(ParamBlock))
+                                    sizeof(ParamBlock) + sizeof(ElevationMap))
 #if defined(__GXX_ABI_VERSION)
          + 0u
 #else

@@ -2,8 +2,8 @@
 // built-in behind the public interface, as a dlopen'ed plugin (the example plugin) and as an
 // external Python process over JSON lines (the example controller), with and without the
 // 22.6k-point cloud; and the Kanazawa controller direct vs behind the interface (the adapter
-// copies the cloud). Ratios of wall time to the direct call are printed at the end, from this
-// same run (wall time: the external child's work is not in this process's CPU time).
+// copies the cloud). Ratios to the direct call, CPU and wall time, are printed at the end,
+// from this same run.
 
 #include <benchmark/benchmark.h>
 
@@ -84,19 +84,30 @@ void BM_Leveling_Plugin(benchmark::State& state) {
 }
 BENCHMARK(BM_Leveling_Plugin)->Arg(0)->Arg(1)->ArgName("cloud")->Unit(benchmark::kMicrosecond);
 
+/// Arg: 0 nothing more, 1 the cloud, 2 the elevation grid (41 x 21 cells).
 void BM_Leveling_External(benchmark::State& state) {
   control::ExternalSpec spec;
   spec.command = {"/usr/bin/python3", LEVELING_PY};
-  if (state.range(0) != 0) spec.command.push_back("--cloud");
+  if (state.range(0) == 1) spec.command.push_back("--cloud");
+  if (state.range(0) == 2) spec.command.push_back("--elevation-map");
   control::ExternalController controller(spec);
   run_api(state, controller, state.range(0) != 0);
 }
 BENCHMARK(BM_Leveling_External)
     ->Arg(0)
     ->Arg(1)
-    ->ArgName("cloud")
+    ->Arg(2)
+    ->ArgName("input")
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(0.5);
+
+/// The elevation grid alone (what a plugin or external controller that asks for it adds).
+void BM_ElevationMapBuild(benchmark::State& state) {
+  control::ElevationMapBuilder builder;
+  const api::TickInput in = api_input(0.0, true);
+  for (auto _ : state) benchmark::DoNotOptimize(builder.build(in));
+}
+BENCHMARK(BM_ElevationMapBuild)->Unit(benchmark::kMicrosecond);
 
 void BM_Kanazawa_Direct(benchmark::State& state) {
   control::KanazawaController controller{control::KanazawaParams{}};
@@ -119,31 +130,38 @@ void BM_Kanazawa_Builtin(benchmark::State& state) {
 }
 BENCHMARK(BM_Kanazawa_Builtin)->Unit(benchmark::kMicrosecond);
 
-/// The console output, then each benchmark's time per tick over its family's direct call.
+/// The console output, then each benchmark's time per tick over its family's direct call:
+/// CPU time (this process: what a built-in or plugin costs) and wall time (what an external
+/// controller costs: its work is in its own process; noisy on a loaded machine).
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
-      // Wall time: an external controller's work is in its own process, not in our CPU time.
-      if (run.run_type == Run::RT_Iteration)
-        times_[run.benchmark_name()] = run.GetAdjustedRealTime();
+      if (run.run_type != Run::RT_Iteration) continue;
+      times_[run.benchmark_name()] = {run.GetAdjustedCPUTime(), run.GetAdjustedRealTime()};
     }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    std::printf("\nper-tick wall time relative to the direct call of the same rule (this run):\n");
+    std::printf("\nper tick, against the direct call of the same rule (this run):\n");
+    std::printf("  %-46s %12s %8s %12s %10s %14s\n", "benchmark", "CPU us", "CPU x", "wall us",
+                "wall x", "wall overhead");
     for (const auto& [name, time] : times_) {
       const std::string family = name.substr(0, name.find('_', 3));  // BM_Leveling, BM_Kanazawa
       const auto direct = times_.find(family + "_Direct");
-      if (direct == times_.end() || direct->second <= 0) continue;
-      std::printf("  %-46s %10.2f us  %9.1fx  overhead %+10.2f us\n", name.c_str(), time,
-                  time / direct->second, time - direct->second);
+      if (direct == times_.end() || direct->second.cpu <= 0 || direct->second.wall <= 0) continue;
+      std::printf("  %-46s %12.2f %8.1f %12.2f %10.1f %+14.2f\n", name.c_str(), time.cpu,
+                  time.cpu / direct->second.cpu, time.wall, time.wall / direct->second.wall,
+                  time.wall - direct->second.wall);
     }
   }
 
  private:
-  std::map<std::string, double> times_;
+  struct Times {
+    double cpu = 0, wall = 0;
+  };
+  std::map<std::string, Times> times_;
 };
 
 }  // namespace

@@ -15,8 +15,8 @@ with σ_f = +1 front / −1 rear, λ_f = +1 left / −1 right, a deadband on the
 targets clamped to the joint limits. Params (YAML `params:`): gain_per_s, leak_per_s,
 deadband_deg, nominal_deg, joint_limit_deg, and label_modes (true: report "leveling" while a
 tilt beyond the deadband is being corrected, "level" otherwise, for metrics.time_in_mode_s).
-With the argument --cloud it asks for the point cloud too (it does not use it: the control
-bench measures what receiving it costs).
+With the argument --cloud it asks for the point cloud too, with --elevation-map for the
+elevation grid (it uses neither: the control bench measures what receiving them costs).
 """
 
 import json
@@ -80,8 +80,8 @@ def main():
         kind = msg.get("type")
         if kind == "hello":
             hello = {"type": "hello", "protocol": PROTOCOL, "name": "leveling_controller.py"}
-            if "--cloud" in sys.argv[1:]:
-                hello["inputs"] = ["cloud"]
+            inputs = {"--cloud": "cloud", "--elevation-map": "elevation_map"}
+            hello["inputs"] = [inputs[a] for a in sys.argv[1:] if a in inputs]
             send(hello)
         elif kind == "reset":
             try:
