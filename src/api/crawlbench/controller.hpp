@@ -59,7 +59,9 @@ struct ElevationMap {
 
 /// What a controller asks for besides the always-present fields (Controller::inputs()).
 enum Input : unsigned {
-  kInputCloud = 1u,         ///< TickInput::cloud_xyz_R (costs nothing for a plugin)
+  /// TickInput::cloud_xyz_R: plugins always get it (a pointer, free); external programs only
+  /// when they ask (as JSON it is the costly part of the protocol).
+  kInputCloud = 1u,
   kInputElevationMap = 2u,  ///< TickInput::elevation_map (built per tick from the cloud)
 };
 
