@@ -82,3 +82,5 @@ foreach(data_dir assets terrains configs)
     install(DIRECTORY ${data_dir}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/crawlbench/${data_dir})
   endif()
 endforeach()
+# The plotting script of `crawlbench report` (found next to the binary: ../share/crawlbench/).
+install(DIRECTORY scripts/plots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/crawlbench/scripts/plots)

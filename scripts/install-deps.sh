@@ -17,6 +17,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # reports
   python3 python3-matplotlib python3-numpy
+  # replays (video encoding) and the report test (headless browser)
+  ffmpeg chromium
 )
 
 if [[ $(id -u) -ne 0 ]]; then

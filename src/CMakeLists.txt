@@ -4,8 +4,9 @@
 #   sim, sensors         the Bullet world and belt model; the Embree LiDAR and the IMU
 #   perception, control  the controller stack: sees only what a real robot sees
 #   harness              suites, Monte Carlo trials, scheduler, metrics, statistics, outputs
+#   report               pictures, replays and the HTML report of a results folder
 #   app                  the crawlbench command line
-foreach(layer core terrain robot sim sensors perception control harness app)
+foreach(layer core terrain robot sim sensors perception control harness report app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -6,6 +6,8 @@
 
 #include "app/commands.hpp"
 #include "app/merge_command.hpp"
+#include "app/replay_command.hpp"
+#include "app/report_command.hpp"
 #include "app/run_command.hpp"
 #include "app/terrain_command.hpp"
 #include "core/config_reader.hpp"
@@ -37,6 +39,8 @@ int main(int argc, char** argv) {
   crawlbench::app::add_run_command(app, result);
   crawlbench::app::add_merge_command(app, result);
   crawlbench::app::add_terrain_command(app, result);
+  crawlbench::app::add_report_command(app, result);
+  crawlbench::app::add_replay_command(app, result);
 
   try {
     app.parse(argc, argv);

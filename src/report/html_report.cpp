@@ -1,0 +1,467 @@
+#include "report/html_report.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <ostream>
+#include <set>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/frames.hpp"
+#include "harness/records.hpp"
+#include "report/height_image.hpp"
+#include "report/pictures.hpp"
+#include "report/process.hpp"
+
+#ifndef CRAWLBENCH_SOURCE_TREE
+#define CRAWLBENCH_SOURCE_TREE ""
+#endif
+
+namespace crawlbench::report {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr const char* kStyle = R"(
+body{font-family:system-ui,-apple-system,"Segoe UI",Helvetica,Arial,sans-serif;margin:24px auto;
+max-width:1200px;color:#222;background:#fff;line-height:1.4;padding:0 16px}
+h1{font-size:26px;border-bottom:3px solid #2d5fcd;padding-bottom:6px}
+h2{font-size:20px;margin-top:36px;border-bottom:1px solid #ccc;padding-bottom:4px}
+h3{font-size:16px;margin:22px 0 6px}
+table{border-collapse:collapse;margin:8px 0 16px;font-size:13px}
+th,td{border:1px solid #c8ccd4;padding:4px 8px;text-align:right}
+th{background:#e8eef9;text-align:center}
+td.l,th.l{text-align:left}
+tr:nth-child(even) td{background:#f6f8fb}
+.meta td{text-align:left}
+.ok{color:#1d7a33;font-weight:600}.bad{color:#b3261e;font-weight:600}
+figure{display:inline-block;margin:6px 10px 14px 0;vertical-align:top}
+figure img{max-width:100%;border:1px solid #ddd}
+figcaption{font-size:12px;color:#555;max-width:640px}
+.warn{background:#fff4d6;border:1px solid #e6c766;padding:8px 12px;margin:8px 0}
+.failure{border-left:4px solid #b3261e;padding-left:12px;margin:18px 0}
+.legend span{display:inline-block;padding:1px 8px;margin-right:6px;border:1px solid #999}
+)";
+
+std::string fmt(const json& v, int digits, double scale = 1.0) {
+  if (!v.is_number()) return "–";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << v.get<double>() * scale;
+  return out.str();
+}
+
+std::string deg(const json& v) { return fmt(v, 1, 180.0 / core::kPi); }
+
+const json& at(const json& j, std::initializer_list<const char*> path) {
+  static const json kNull;
+  const json* node = &j;
+  for (const char* key : path) {
+    if (!node->is_object() || !node->contains(key)) return kNull;
+    node = &(*node)[key];
+  }
+  return *node;
+}
+
+std::string text_of(const json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+
+std::string rate_cell(const json& g) {
+  if (!g["success_rate"].is_number()) return "–";
+  return fmt(g["success_rate"], 2) + " [" + fmt(at(g, {"success_interval", "lower"}), 2) + ", " +
+         fmt(at(g, {"success_interval", "upper"}), 2) + "]";
+}
+
+std::string outcomes_cell(const json& g) {
+  std::string s;
+  if (!g.contains("outcomes")) return s;
+  for (const auto& [name, count] : g["outcomes"].items()) {
+    if (!s.empty()) s += ", ";
+    s += name + " " + text_of(count);
+  }
+  return html_escape(s);
+}
+
+std::string image_tag(const std::vector<uint8_t>& png, const std::string& alt, int max_width = 0) {
+  std::string style =
+      max_width > 0 ? " style=\"max-width:" + std::to_string(max_width) + "px\"" : "";
+  return "<img alt=\"" + html_escape(alt) + "\"" + style + " src=\"" + data_uri(png) + "\">";
+}
+
+std::string figure(const std::vector<uint8_t>& png, const std::string& caption, int max_width = 0) {
+  return "<figure>" + image_tag(png, caption, max_width) + "<figcaption>" + html_escape(caption) +
+         "</figcaption></figure>\n";
+}
+
+std::vector<uint8_t> read_bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+/// Runs the plotting script; returns index.json's plots (empty on failure, with a warning).
+json make_plots(const ResultsFolder& results, const ReportOptions& options,
+                const fs::path& plots_dir, const std::vector<std::string>& trial_ids,
+                ReportStats& stats, std::ostream& log) {
+  auto warn = [&](const std::string& w) {
+    stats.warnings.push_back(w);
+    log << "crawlbench report: warning: " << w << "\n";
+  };
+  const fs::path script = options.plot_script.empty() ? find_plot_script() : options.plot_script;
+  if (script.empty() || !fs::exists(script)) {
+    warn(
+        "the plotting script scripts/plots/crawlbench_plots.py was not found (set "
+        "CRAWLBENCH_PLOT_SCRIPT); the report has no plots");
+    return json::array();
+  }
+  if (!is_executable(options.python.string())) {
+    warn(options.python.string() +
+         " not found: plots need Debian's python3 with python3-matplotlib and python3-numpy "
+         "(bash scripts/install-deps.sh); the report has its tables but no plots");
+    return json::array();
+  }
+  std::error_code ec;
+  fs::create_directories(plots_dir, ec);
+  std::vector<std::string> args = {options.python.string(), script.string(), results.dir().string(),
+                                   plots_dir.string(), "--trials"};
+  args.insert(args.end(), trial_ids.begin(), trial_ids.end());
+  const ProcessResult run = run_process(args);
+  if (run.exit_code != 0) {
+    std::string why = run.output;
+    if (why.size() > 1500) why = "..." + why.substr(why.size() - 1500);
+    warn(run.exit_code == 3
+             ? "matplotlib or numpy is missing for " + options.python.string() +
+                   " (apt-get install python3-matplotlib python3-numpy); the report has no "
+                   "plots: " +
+                   why
+             : "the plotting script failed (exit " + std::to_string(run.exit_code) +
+                   "); the report has no plots: " + why);
+    return json::array();
+  }
+  std::ifstream in(plots_dir / "index.json");
+  try {
+    const json index = json::parse(in);
+    return index.value("plots", json::array());
+  } catch (const json::exception& e) {
+    warn(std::string("the plotting script wrote no readable index.json: ") + e.what());
+    return json::array();
+  }
+}
+
+std::string metrics_table(const json& record) {
+  const json& m = at(record, {"metrics"});
+  std::ostringstream h;
+  h << "<table><tr><th>sim time (s)</th><th>distance made good (m)</th><th>max |pitch| (°)</th>"
+       "<th>max |roll| (°)</th><th>max tilt (°)</th><th>hull collisions</th>"
+       "<th>frontal flipper impacts</th><th>mode switches</th></tr><tr>"
+    << "<td>" << fmt(at(m, {"sim_time_s"}), 2) << "</td><td>"
+    << fmt(at(m, {"distance_made_good_m"}), 2) << "</td><td>" << deg(at(m, {"max_abs_pitch_rad"}))
+    << "</td><td>" << deg(at(m, {"max_abs_roll_rad"})) << "</td><td>"
+    << deg(at(m, {"max_tilt_rad"})) << "</td><td>" << text_of(at(m, {"hull_collisions"}))
+    << "</td><td>" << text_of(at(m, {"flipper_frontal_impacts"})) << "</td><td>"
+    << text_of(at(m, {"mode_switches"})) << "</td></tr></table>\n";
+  return h.str();
+}
+
+std::string time_label(double t) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(1) << t << " s";
+  return out.str();
+}
+
+/// Pictures of one trial: top-down with its path, Embree renders at the chosen moments.
+std::string trial_pictures(const ResultsFolder& results, const std::string& trial_id,
+                           const ReportOptions& options,
+                           const std::shared_ptr<const sensors::EmbreeDevice>& device,
+                           bool all_moments, ReportStats& stats, std::ostream& log) {
+  std::ostringstream h;
+  try {
+    const RecordedTrial trial = results.load(trial_id, false);
+    const TopDownImage top = top_down_picture(trial, 640);
+    std::ostringstream caption;
+    caption << "Top-down heights of " << trial_id << " (" << trial.terrain.description << "), blue "
+            << std::fixed << std::setprecision(2) << top.z_min_m << " m to yellow " << top.z_max_m
+            << " m, grid lines every 1 m, +x to the right; "
+            << (trial.trajectory.empty() ? "start (no trajectory recorded)"
+                                         : "path from green to red, orange = traversing, "
+                                           "white = driving");
+    h << figure(encode_png(top.image), caption.str(), 640);
+    ++stats.pictures;
+    if (!trial.trajectory.empty()) {
+      SceneRenderer renderer(device, trial.terrain, *trial.robot);
+      std::vector<double> moments = chosen_moments(trial.trajectory);
+      if (!all_moments && moments.size() > 1) moments = {moments[moments.size() / 2]};
+      for (double t : moments) {
+        const RgbImage image = perspective_picture(renderer, trial, t, CameraMode::kFollow,
+                                                   options.picture_width, options.picture_height);
+        const harness::TrajectoryRow row = state_at(trial.trajectory, t);
+        std::ostringstream c;
+        c << trial_id << " at " << time_label(t) << ": pitch " << std::fixed << std::setprecision(1)
+          << core::rad_to_deg(row.pitch_rad) << "°, roll " << core::rad_to_deg(row.roll_rad)
+          << "°, mode " << row.mode;
+        h << figure(encode_png(image), c.str(), options.picture_width);
+        ++stats.pictures;
+      }
+    }
+  } catch (const std::exception& e) {
+    const std::string w = "no pictures of " + trial_id + ": " + e.what();
+    stats.warnings.push_back(w);
+    log << "crawlbench report: warning: " << w << "\n";
+    h << "<p class=\"warn\">" << html_escape(w) << "</p>\n";
+  }
+  return h.str();
+}
+
+}  // namespace
+
+std::string html_escape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+fs::path find_plot_script() {
+  const fs::path relative = fs::path("scripts") / "plots" / "crawlbench_plots.py";
+  if (const char* env = std::getenv("CRAWLBENCH_PLOT_SCRIPT"); env && *env) return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "crawlbench" / relative;
+    if (fs::exists(installed)) return installed;
+  }
+  const fs::path source = fs::path(CRAWLBENCH_SOURCE_TREE) / relative;
+  if (std::string(CRAWLBENCH_SOURCE_TREE).size() > 0 && fs::exists(source)) return source;
+  return {};
+}
+
+ReportStats write_report(const ResultsFolder& results, const ReportOptions& options,
+                         std::ostream& log) {
+  ReportStats stats;
+  stats.file = options.output.empty() ? results.dir() / "report.html" : options.output;
+  const fs::path plots_dir =
+      options.plots_dir.empty() ? results.dir() / "plots" : options.plots_dir;
+  const json& context = results.context();
+  const json& summary = results.summary();
+
+  // Which trials get detail: failures (up to max_failures) and one per scenario.
+  std::vector<const json*> failures;
+  std::map<std::string, std::string> representative;  // scenario -> trial id
+  std::vector<std::string> scenario_order;
+  for (const json& r : results.records()) {
+    const std::string id = r.value("trial_id", "");
+    const std::string scenario = r.value("scenario", "");
+    if (r.value("outcome", "") != "success") failures.push_back(&r);
+    if (!representative.count(scenario)) {
+      scenario_order.push_back(scenario);
+      representative[scenario] = id;
+    }
+    // Prefer a trial whose trajectory was recorded.
+    if (results.trajectory_file(id) && !results.trajectory_file(representative[scenario])) {
+      representative[scenario] = id;
+    }
+  }
+  stats.failures = static_cast<int>(failures.size());
+  const size_t listed =
+      std::min(failures.size(), static_cast<size_t>(std::max(0, options.max_failures)));
+  stats.failures_listed = static_cast<int>(listed);
+  std::vector<std::string> plot_ids;
+  for (size_t i = 0; i < listed; ++i) plot_ids.push_back(failures[i]->value("trial_id", ""));
+  for (const auto& s : scenario_order) plot_ids.push_back(representative[s]);
+  const json plots = make_plots(results, options, plots_dir, plot_ids, stats, log);
+  std::map<std::string, fs::path> trajectory_plots;  // trial id -> png
+  std::ostringstream plot_html;
+  for (const json& p : plots) {
+    const fs::path file = plots_dir / p.value("file", "");
+    if (!fs::exists(file)) continue;
+    if (p.value("kind", "") == "trajectory") {
+      trajectory_plots[p.value("trial_id", "")] = file;
+      continue;
+    }
+    plot_html << figure(read_bytes(file), p.value("title", ""));
+    ++stats.plots;
+  }
+
+  std::shared_ptr<const sensors::EmbreeDevice> device;
+  if (options.pictures) device = sensors::make_embree_device();
+
+  std::ostringstream h;
+  const std::string suite = context.value("suite", results.dir().filename().string());
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>crawlbench "
+       "report: "
+    << html_escape(suite) << "</title>\n<style>" << kStyle << "</style></head>\n<body>\n";
+  h << "<h1>crawlbench report: " << html_escape(suite) << "</h1>\n";
+
+  // Run metadata.
+  h << "<table class=\"meta\">\n";
+  auto meta_row = [&](const char* label, const json& v) {
+    if (v.is_null() || (v.is_string() && v.get<std::string>().empty())) return;
+    h << "<tr><th class=\"l\">" << label << "</th><td>" << html_escape(text_of(v))
+      << "</td></tr>\n";
+  };
+  meta_row("results folder", json(fs::absolute(results.dir()).string()));
+  meta_row("suite file", at(context, {"suite_file"}));
+  meta_row("suite hash", at(context, {"suite_hash"}));
+  meta_row("seed", at(context, {"seed"}));
+  meta_row("started", at(context, {"started_at"}));
+  meta_row("host", at(context, {"host"}));
+  meta_row("crawlbench",
+           json(text_of(at(context, {"version"})) + " (" + text_of(at(context, {"revision"})) +
+                ", " + text_of(at(context, {"build_type"})) + ")"));
+  meta_row("compiler", at(context, {"compiler"}));
+  meta_row("jobs", at(context, {"jobs"}));
+  meta_row("filter", at(context, {"selection", "filter"}));
+  meta_row("shard", at(context, {"selection", "shard"}));
+  meta_row("trials", json(results.records().size()));
+  h << "</table>\n";
+  for (const std::string& w : stats.warnings) {
+    h << "<p class=\"warn\">" << html_escape(w) << "</p>\n";
+  }
+
+  // Summary tables.
+  h << "<h2>Summary</h2>\n";
+  const json& overall = at(summary, {"overall"});
+  const double confidence = at(summary, {"statistics", "confidence"}).is_number()
+                                ? at(summary, {"statistics", "confidence"}).get<double>()
+                                : 0.95;
+  h << "<table>\n<tr><th class=\"l\">scenario</th><th>trials</th><th>successes</th>"
+       "<th>success rate [Wilson "
+    << static_cast<int>(std::lround(100 * confidence))
+    << " %]</th><th>reliability demonstrated</th><th class=\"l\">outcomes</th>"
+       "<th>collisions / trial</th><th>p95 max |pitch| (°)</th><th>p95 max |roll| (°)</th>"
+       "<th>p95 max tilt (°)</th><th>mean time to goal (s)</th></tr>\n";
+  auto summary_row = [&](const std::string& name, const json& g) {
+    const bool all_ok = g.value("successes", 0) == g.value("trials", -1);
+    h << "<tr><td class=\"l\">" << html_escape(name) << "</td><td>" << text_of(g["trials"])
+      << "</td><td class=\"" << (all_ok ? "ok" : "bad") << "\">" << text_of(g["successes"])
+      << "</td><td>" << rate_cell(g) << "</td><td>"
+      << fmt(at(g, {"reliability", "demonstrated"}), 3) << "</td><td class=\"l\">"
+      << outcomes_cell(g) << "</td><td>" << fmt(at(g, {"collision_rate"}), 2) << "</td><td>"
+      << deg(at(g, {"tilt", "max_abs_pitch_rad", "p95"})) << "</td><td>"
+      << deg(at(g, {"tilt", "max_abs_roll_rad", "p95"})) << "</td><td>"
+      << deg(at(g, {"tilt", "max_tilt_rad", "p95"})) << "</td><td>"
+      << fmt(at(g, {"time_to_goal_s", "mean"}), 1) << "</td></tr>\n";
+  };
+  if (summary.contains("scenarios")) {
+    for (const json& g : summary["scenarios"]) summary_row(g.value("scenario", "?"), g);
+  }
+  if (overall.is_object()) summary_row("all", overall);
+  h << "</table>\n";
+  if (!summary.contains("scenarios")) {
+    h << "<p class=\"warn\">summary.json is missing: run crawlbench run to the end, or merge.</p>";
+  }
+
+  // Parameter bins.
+  if (overall.is_object() && overall.contains("parameters") && !overall["parameters"].empty()) {
+    h << "<h3>By parameter (all scenarios)</h3>\n";
+    for (const json& p : overall["parameters"]) {
+      h << "<table><tr><th class=\"l\">" << html_escape(p.value("parameter", ""))
+        << "</th><th>trials</th><th>success rate [Wilson]</th><th>collisions / trial</th>"
+           "<th>p95 max |pitch| (°)</th><th>p95 max |roll| (°)</th></tr>\n";
+      for (const json& b : p.value("bins", json::array())) {
+        h << "<tr><td class=\"l\">" << html_escape(text_of(b["label"])) << "</td><td>"
+          << text_of(b["trials"]) << "</td><td>" << rate_cell(b) << "</td><td>"
+          << fmt(b["collision_rate"], 2) << "</td><td>" << deg(b["p95_max_abs_pitch_rad"])
+          << "</td><td>" << deg(b["p95_max_abs_roll_rad"]) << "</td></tr>\n";
+      }
+      h << "</table>\n";
+    }
+  }
+
+  h << "<h2>Plots</h2>\n";
+  if (stats.plots == 0) {
+    h << "<p class=\"warn\">No plots (see the warnings above).</p>\n";
+  } else {
+    h << plot_html.str();
+  }
+
+  // Pictures of the scenarios.
+  h << "<h2>Scenarios</h2>\n";
+  if (!options.pictures) h << "<p>Pictures were turned off (--no-pictures).</p>\n";
+  for (const std::string& scenario : scenario_order) {
+    const std::string& id = representative[scenario];
+    h << "<h3>" << html_escape(scenario) << " <small>(" << html_escape(id) << ")</small></h3>\n";
+    if (options.pictures) h << trial_pictures(results, id, options, device, false, stats, log);
+    if (trajectory_plots.count(id)) {
+      h << figure(read_bytes(trajectory_plots[id]),
+                  id + ": z, pitch, roll and flipper angles (solid measured, dashed target), "
+                       "background by controller mode");
+      ++stats.plots;
+    }
+  }
+
+  // Failures.
+  h << "<h2>Failures (" << failures.size() << " of " << results.records().size()
+    << " trials)</h2>\n";
+  if (failures.empty()) h << "<p class=\"ok\">Every trial succeeded.</p>\n";
+  for (size_t i = 0; i < failures.size(); ++i) {
+    const json& r = *failures[i];
+    const std::string id = r.value("trial_id", "");
+    if (i >= listed) {
+      h << "<p>" << failures.size() - listed << " more failures are not shown (--max-failures "
+        << options.max_failures << "); trials.csv lists them all.</p>\n";
+      break;
+    }
+    h << "<div class=\"failure\"><h3>" << html_escape(id) << ": <span class=\"bad\">"
+      << html_escape(r.value("outcome", "")) << "</span></h3>\n";
+    if (!r.value("message", "").empty())
+      h << "<p>" << html_escape(r.value("message", "")) << "</p>\n";
+    h << metrics_table(r);
+    if (!results.trajectory_file(id)) {
+      h << "<p class=\"warn\">No trajectory recorded for this trial. Re-run it with "
+           "<code>crawlbench run SUITE --trial '"
+        << html_escape(id)
+        << "' --record all -o DIR</code> (or the whole suite with --record failures), then "
+           "<code>crawlbench replay DIR --trial '"
+        << html_escape(id) << "' --video out.mp4</code>.</p>\n";
+    } else {
+      h << "<p>Replay: <code>crawlbench replay " << html_escape(results.dir().string())
+        << " --trial '" << html_escape(id) << "' --video "
+        << html_escape(fs::path(harness::trajectory_file_name(id)).stem().string())
+        << ".mp4</code></p>\n";
+    }
+    if (trajectory_plots.count(id)) {
+      h << figure(read_bytes(trajectory_plots[id]),
+                  id + ": z, pitch, roll and flipper angles, background by controller mode");
+      ++stats.plots;
+    }
+    if (options.pictures) h << trial_pictures(results, id, options, device, true, stats, log);
+    h << "</div>\n";
+  }
+  h << "<p style=\"color:#888;font-size:12px;margin-top:40px\">Written by crawlbench report. "
+       "Angles in degrees; rates with Wilson intervals at the suite's confidence.</p>\n";
+  h << "</body></html>\n";
+
+  std::ofstream out(stats.file, std::ios::binary | std::ios::trunc);
+  if (!out) throw core::FileError("cannot write '" + stats.file.string() + "'");
+  out << h.str();
+  out.close();
+  if (!out) throw core::FileError("cannot write '" + stats.file.string() + "'");
+  return stats;
+}
+
+}  // namespace crawlbench::report

@@ -1,0 +1,305 @@
+#include "report/recorded_trial.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/config_reader.hpp"
+#include "core/error.hpp"
+#include "core/rng.hpp"
+#include "harness/distributions.hpp"
+#include "harness/records.hpp"
+#include "harness/simulation_runner.hpp"
+#include "terrain/terrain_spec.hpp"
+
+namespace crawlbench::report {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+/// Splits one CSV line (RFC 4180: quoted fields may hold commas and doubled quotes).
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        fields.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else if (c != '\r') {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+json read_json_if_exists(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) return json::object();
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw core::FileError(file.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+}  // namespace
+
+std::vector<harness::TrajectoryRow> read_trajectory_csv(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw core::FileError("cannot read trajectory '" + file.string() + "'");
+  std::string line;
+  if (!std::getline(in, line)) throw core::FileError(file.string() + ": empty trajectory file");
+  const std::vector<std::string> header = split_csv(line);
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) {
+      throw core::FileError(file.string() + ": no column '" + name + "' in the header");
+    }
+    return static_cast<size_t>(it - header.begin());
+  };
+  const size_t c_time = column("time_s");
+  const size_t c_pos[3] = {column("x_m"), column("y_m"), column("z_m")};
+  const size_t c_rpy[3] = {column("roll_rad"), column("pitch_rad"), column("yaw_rad")};
+  const char* kFlippers[4] = {"LF", "LB", "RF", "RB"};
+  size_t c_angle[4], c_target[4];
+  for (int f = 0; f < 4; ++f) {
+    c_angle[f] = column(std::string("angle_") + kFlippers[f] + "_rad");
+    c_target[f] = column(std::string("target_") + kFlippers[f] + "_rad");
+  }
+  const size_t c_mode = column("mode");
+  std::vector<harness::TrajectoryRow> rows;
+  int line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (line.empty()) continue;
+    const std::vector<std::string> f = split_csv(line);
+    if (f.size() != header.size()) {
+      throw core::FileError(file.string() + ":" + std::to_string(line_number) + ": " +
+                            std::to_string(f.size()) + " fields, header has " +
+                            std::to_string(header.size()));
+    }
+    auto number = [&](size_t c) {
+      try {
+        return std::stod(f[c]);
+      } catch (const std::exception&) {
+        throw core::FileError(file.string() + ":" + std::to_string(line_number) + ": column '" +
+                              header[c] + "' is not a number ('" + f[c] + "')");
+      }
+    };
+    harness::TrajectoryRow r;
+    r.time_s = number(c_time);
+    r.p_WR = core::Vec3(number(c_pos[0]), number(c_pos[1]), number(c_pos[2]));
+    r.roll_rad = number(c_rpy[0]);
+    r.pitch_rad = number(c_rpy[1]);
+    r.yaw_rad = number(c_rpy[2]);
+    for (int k = 0; k < 4; ++k) {
+      r.joint_angle_rad[k] = number(c_angle[k]);
+      r.joint_target_rad[k] = number(c_target[k]);
+    }
+    r.mode = f[c_mode];
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+harness::TrajectoryRow state_at(const std::vector<harness::TrajectoryRow>& rows, double t_s) {
+  if (rows.empty()) throw std::invalid_argument("state_at: empty trajectory");
+  if (t_s <= rows.front().time_s) return rows.front();
+  if (t_s >= rows.back().time_s) return rows.back();
+  const auto upper =
+      std::upper_bound(rows.begin(), rows.end(), t_s,
+                       [](double t, const harness::TrajectoryRow& r) { return t < r.time_s; });
+  const harness::TrajectoryRow& b = *upper;
+  const harness::TrajectoryRow& a = *(upper - 1);
+  const double span = b.time_s - a.time_s;
+  const double u = span > 0 ? (t_s - a.time_s) / span : 0.0;
+  auto mix = [u](double x, double y) { return x + u * (y - x); };
+  harness::TrajectoryRow r = a;
+  r.time_s = t_s;
+  r.p_WR = a.p_WR + u * (b.p_WR - a.p_WR);
+  r.roll_rad = a.roll_rad + u * core::wrap_angle(b.roll_rad - a.roll_rad);
+  r.pitch_rad = mix(a.pitch_rad, b.pitch_rad);
+  r.yaw_rad = a.yaw_rad + u * core::wrap_angle(b.yaw_rad - a.yaw_rad);
+  for (int k = 0; k < 4; ++k) {
+    r.joint_angle_rad[k] = mix(a.joint_angle_rad[k], b.joint_angle_rad[k]);
+    r.joint_target_rad[k] = mix(a.joint_target_rad[k], b.joint_target_rad[k]);
+  }
+  return r;
+}
+
+core::Pose robot_pose_W(const harness::TrajectoryRow& row) {
+  return core::make_pose(row.p_WR, row.roll_rad, row.pitch_rad, row.yaw_rad);
+}
+
+std::vector<core::Pose> link_poses_W(const robot::RobotModel& model,
+                                     const harness::TrajectoryRow& row) {
+  std::vector<double> q(model.joints.size(), 0.0);
+  for (int f = 0; f < 4; ++f) {
+    const int joint = model.flipper_joints[f];
+    if (joint >= 0) q[joint] = row.joint_angle_rad[f];
+  }
+  std::vector<core::Pose> X = model.link_poses_root(q);
+  const core::Pose X_WR = robot_pose_W(row);
+  for (core::Pose& X_L : X) X_L = X_WR * X_L;
+  return X;
+}
+
+ResultsFolder::ResultsFolder(fs::path dir) : dir_(std::move(dir)) {
+  const fs::path records_file = dir_ / "trials.jsonl";
+  if (!fs::exists(records_file)) {
+    throw core::FileError(dir_.string() + " is not a results folder of crawlbench run (no " +
+                          "trials.jsonl)");
+  }
+  records_ = harness::read_records(records_file);
+  context_ = read_json_if_exists(dir_ / "run.json");
+  summary_ = read_json_if_exists(dir_ / "summary.json");
+}
+
+const json* ResultsFolder::record(const std::string& trial_id) const {
+  for (const json& r : records_) {
+    if (r.value("trial_id", "") == trial_id) return &r;
+  }
+  return nullptr;
+}
+
+std::optional<fs::path> ResultsFolder::trajectory_file(const std::string& trial_id) const {
+  const fs::path file = dir_ / "trajectories" / harness::trajectory_file_name(trial_id);
+  if (fs::exists(file)) return file;
+  return std::nullopt;
+}
+
+const harness::SuiteSpec& ResultsFolder::suite() const {
+  if (suite_) return *suite_;
+  // suite.yaml holds the suite as run: per scenario its name, trials, terrain_name and the
+  // merged trial document (distributions still in it). That is what make_trial needs; the
+  // suite reader is not used because the file is a record, not a suite to edit.
+  const fs::path file = dir_ / "suite.yaml";
+  if (!fs::exists(file)) {
+    throw core::FileError(dir_.string() + ": no suite.yaml (the suite as run), so its " +
+                          "terrains cannot be regenerated");
+  }
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    throw core::FileError(file.string() + ": not readable YAML: " + e.what());
+  }
+  harness::SuiteSpec spec;
+  spec.file = file;
+  try {
+    spec.name = root["name"].as<std::string>("");
+    spec.seed = root["seed"].as<uint64_t>(0);
+    for (const YAML::Node& s : root["scenarios"]) {
+      harness::ScenarioSpec scenario;
+      scenario.name = s["name"].as<std::string>("");
+      scenario.trials = s["trials"].as<uint64_t>(1);
+      scenario.terrain_name = s["terrain_name"].as<std::string>("");
+      if (!s["trial_document"].IsMap()) {
+        throw core::FileError(file.string() + ": scenario '" + scenario.name +
+                              "' has no trial_document (written by another crawlbench version?)");
+      }
+      scenario.document = s["trial_document"];
+      scenario.document_yaml = harness::emit_yaml(scenario.document);
+      scenario.grid_axes = harness::find_grid_axes(scenario.document);
+      scenario.grid_points = harness::grid_point_count(scenario.grid_axes);
+      spec.scenarios.push_back(std::move(scenario));
+    }
+  } catch (const YAML::Exception& e) {
+    throw core::FileError(file.string() + ": not a suite as run: " + e.what());
+  }
+  suite_ = std::move(spec);
+  return *suite_;
+}
+
+std::shared_ptr<const robot::RobotModel> ResultsFolder::robot_model(const std::string& file) const {
+  // The robot path is relative to the suite's folder: try the results folder (and its
+  // parents), then the folder of the suite file that was run (run.json).
+  fs::path resolved;
+  try {
+    resolved = harness::resolve_data_path(file, dir_);
+  } catch (const core::FileError&) {
+    const std::string suite_file = context_.value("suite_file", "");
+    if (suite_file.empty()) throw;
+    resolved = harness::resolve_data_path(file, fs::absolute(suite_file).parent_path());
+  }
+  resolved = fs::canonical(resolved);
+  auto it = models_.find(resolved);
+  if (it != models_.end()) return it->second;
+  auto model = std::make_shared<const robot::RobotModel>(robot::load_robot(resolved));
+  models_.emplace(resolved, model);
+  return model;
+}
+
+RecordedTrial ResultsFolder::load(const std::string& trial_id, bool require_trajectory) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const harness::SuiteSpec& spec = suite();
+  harness::TrialSelection selection;
+  selection.trial_id = trial_id;
+  const std::vector<harness::TrialRef> refs = harness::expand_trials(spec, selection);
+  if (refs.size() != 1) {
+    throw core::InputError("no trial '" + trial_id + "' in " + (dir_ / "suite.yaml").string() +
+                           " (ids are SCENARIO#INDEX)");
+  }
+  RecordedTrial out;
+  out.trial = harness::make_trial(spec, refs.front());
+  if (const json* r = record(trial_id)) {
+    out.record = *r;
+    // The record names the hash of the resolved trial document that was run: a different
+    // hash means this suite.yaml would not give the same terrain and start.
+    const std::string hash = r->value("scenario_hash", "");
+    if (!hash.empty() && hash != out.trial.scenario_hash) {
+      throw core::InputError("trial '" + trial_id + "': " + (dir_ / "suite.yaml").string() +
+                             " resolves it to a different document than was run (hash " +
+                             out.trial.scenario_hash + ", record " + hash + ")");
+    }
+  }
+  out.trajectory_file = dir_ / "trajectories" / harness::trajectory_file_name(trial_id);
+  if (fs::exists(out.trajectory_file)) {
+    out.trajectory = read_trajectory_csv(out.trajectory_file);
+  }
+  if (require_trajectory && out.trajectory.empty()) {
+    throw core::InputError("trial '" + trial_id + "' has no recorded trajectory (" +
+                           out.trajectory_file.string() +
+                           "); run it again with --record: crawlbench run SUITE --trial '" +
+                           trial_id + "' --record all -o DIR");
+  }
+
+  // The terrain and robot blocks, read strictly as the runner reads them.
+  auto document =
+      core::ConfigDocument::load_string(out.trial.resolved_yaml, "trial " + out.trial.id);
+  const core::ConfigNode root = document->root();
+  for (const auto& entry : root.yaml()) {
+    const std::string key = entry.first.as<std::string>();
+    if (key != "terrain" && key != "robot") root.allow(key);
+  }
+  terrain::TerrainSpec terrain_spec;
+  if (root.require("terrain")) terrain_spec = terrain::read_terrain_spec(root.child("terrain"));
+  std::string robot_file = harness::RobotChoice{}.file.string();
+  const core::ConfigNode robot_node = root.child("robot");
+  if (robot_node.is_scalar()) {
+    robot_file = robot_node.as_string().value_or(robot_file);
+  } else if (robot_node.exists()) {
+    robot_node.read("file", robot_file);
+    robot_node.allow("mass_scale");  // changes masses, not geometry
+  }
+  document->finish();
+  core::Rng terrain_rng = core::Rng(out.trial.seed).stream("terrain");
+  out.terrain = terrain::generate_terrain(terrain_spec, terrain_rng);
+  out.robot = robot_model(robot_file);
+  return out;
+}
+
+}  // namespace crawlbench::report

@@ -1,0 +1,6 @@
+crawlbench_test(report_image_test SOURCES image_test.cpp DEPS crawlbench::report)
+crawlbench_test(report_recorded_trial_test SOURCES recorded_trial_test.cpp DEPS crawlbench::report)
+crawlbench_test(report_renderer_test SOURCES renderer_test.cpp DEPS crawlbench::report)
+crawlbench_test(replay_report_test SOURCES replay_report_test.cpp LABEL integration
+  DEPS crawlbench::report)
+add_dependencies(replay_report_test crawlbench)
