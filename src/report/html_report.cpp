@@ -43,7 +43,7 @@ tr:nth-child(even) td{background:#f6f8fb}
 .ok{color:#1d7a33;font-weight:600}.bad{color:#b3261e;font-weight:600}
 figure{display:inline-block;margin:6px 10px 14px 0;vertical-align:top}
 figure img{max-width:100%;border:1px solid #ddd}
-figcaption{font-size:12px;color:#555;max-width:640px}
+figcaption{font-size:12px;color:#555}
 .warn{background:#fff4d6;border:1px solid #e6c766;padding:8px 12px;margin:8px 0}
 .failure{border-left:4px solid #b3261e;padding-left:12px;margin:18px 0}
 .legend span{display:inline-block;padding:1px 8px;margin-right:6px;border:1px solid #999}
@@ -97,8 +97,11 @@ std::string image_tag(const std::vector<uint8_t>& png, const std::string& alt, i
 }
 
 std::string figure(const std::vector<uint8_t>& png, const std::string& caption, int max_width = 0) {
-  return "<figure>" + image_tag(png, caption, max_width) + "<figcaption>" + html_escape(caption) +
-         "</figcaption></figure>\n";
+  // A figure as wide as its image, so that captions wrap and pictures sit side by side.
+  const std::string style =
+      max_width > 0 ? " style=\"width:" + std::to_string(max_width) + "px;max-width:100%\"" : "";
+  return "<figure" + style + ">" + image_tag(png, caption, max_width) + "<figcaption>" +
+         html_escape(caption) + "</figcaption></figure>\n";
 }
 
 std::vector<uint8_t> read_bytes(const fs::path& file) {
@@ -192,7 +195,7 @@ std::string trial_pictures(const ResultsFolder& results, const std::string& tria
             << (trial.trajectory.empty() ? "start (no trajectory recorded)"
                                          : "path from green to red, orange = traversing, "
                                            "white = driving");
-    h << figure(encode_png(top.image), caption.str(), 640);
+    h << figure(encode_png(top.image), caption.str(), top.image.width);
     ++stats.pictures;
     if (!trial.trajectory.empty()) {
       SceneRenderer renderer(device, trial.terrain, *trial.robot);

@@ -13,6 +13,10 @@
 #include "harness/simulation_runner.hpp"
 #include "terrain/terrain_spec.hpp"
 
+#ifndef CRAWLBENCH_SOURCE_TREE
+#define CRAWLBENCH_SOURCE_TREE ""
+#endif
+
 namespace crawlbench::report {
 namespace {
 
@@ -226,14 +230,19 @@ const harness::SuiteSpec& ResultsFolder::suite() const {
 
 std::shared_ptr<const robot::RobotModel> ResultsFolder::robot_model(const std::string& file) const {
   // The robot path is relative to the suite's folder: try the results folder (and its
-  // parents), then the folder of the suite file that was run (run.json).
+  // parents), then the folder of the suite file that was run (run.json; relative to the
+  // current folder if it was given relative), then the source tree this binary was built from.
+  std::vector<fs::path> bases = {dir_};
+  const std::string suite_file = context_.value("suite_file", "");
+  if (!suite_file.empty()) bases.push_back(fs::absolute(suite_file).parent_path());
+  if (std::string(CRAWLBENCH_SOURCE_TREE).size() > 0) bases.push_back(CRAWLBENCH_SOURCE_TREE);
   fs::path resolved;
-  try {
-    resolved = harness::resolve_data_path(file, dir_);
-  } catch (const core::FileError&) {
-    const std::string suite_file = context_.value("suite_file", "");
-    if (suite_file.empty()) throw;
-    resolved = harness::resolve_data_path(file, fs::absolute(suite_file).parent_path());
+  for (size_t i = 0; i < bases.size() && resolved.empty(); ++i) {
+    try {
+      resolved = harness::resolve_data_path(file, bases[i]);
+    } catch (const core::FileError&) {
+      if (i + 1 == bases.size()) throw;
+    }
   }
   resolved = fs::canonical(resolved);
   auto it = models_.find(resolved);

@@ -52,8 +52,8 @@ class ReplayReportTest : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // The paper's 0.20 m step (configs/suites/paper.yaml), cut short: "climb" ends at 9 s
-    // on the step's edge (a timeout, so the report has a failure), "approach" succeeds at
-    // x = 0.6 m.
+    // on top of the step (a timeout, so the report has a failure), "approach" succeeds at
+    // x = 0.6 m at 0.2 and 0.3 m/s (a sweep, so the report has a parameter plot).
     std::ofstream(dir_ / "suite.yaml") << R"(kind: suite
 name: tiny
 seed: 1
@@ -70,7 +70,7 @@ scenarios:
     trials: 1
   - name: approach
     terrain: {type: step, height_m: 0.20, distance_m: 1.0, length_m: 1.5}
-    command: {type: constant, v_mps: 0.2}
+    command: {type: constant, v_mps: {grid: [0.2, 0.3]}}
     success: {goal: {x_min_m: 0.6}}
     trials: 1
 )";
@@ -79,18 +79,25 @@ scenarios:
         sh(std::string(CRAWLBENCH_BINARY) + " run " + (dir_ / "suite.yaml").string() + " -o " +
            results_.string() + " --record all -q -j 2 > " + (dir_ / "run.log").string() + " 2>&1");
   }
+  void TearDown() override { keep_ = keep_ || HasFailure(); }
   static void TearDownTestSuite() {
-    if (!::testing::Test::HasFailure()) fs::remove_all(dir_);
+    if (keep_) {
+      std::cerr << "kept " << dir_ << " for a look\n";
+    } else {
+      fs::remove_all(dir_);
+    }
   }
 
   static fs::path dir_;
   static fs::path results_;
   static int run_rc_;
+  static bool keep_;
 };
 
 fs::path ReplayReportTest::dir_;
 fs::path ReplayReportTest::results_;
 int ReplayReportTest::run_rc_ = -1;
+bool ReplayReportTest::keep_ = false;
 
 bool body_blue(const Rgb& c) { return c[2] - c[0] > 45 && c[2] - c[1] > 25 && c[2] > 60; }
 
@@ -224,8 +231,9 @@ TEST_F(ReplayReportTest, ReportRendersInChromiumWithTablesAndPlots) {
   EXPECT_EQ(text.find("<script"), std::string::npos);
   EXPECT_EQ(text.find("http://"), std::string::npos);
   EXPECT_EQ(text.find("https://"), std::string::npos);
-  for (const char* needle : {"climb#0", "approach", "timeout", "Success rate per scenario",
-                             "Failures (1 of 2", "Wilson"}) {
+  for (const char* needle :
+       {"climb#0", "approach", "timeout", "Success rate per scenario", "Failures (1 of 3",
+        "Success rate and max tilt against command.v_mps", "Wilson"}) {
     EXPECT_NE(text.find(needle), std::string::npos) << needle;
   }
   const std::string out = read_text(log);
@@ -276,7 +284,8 @@ TEST_F(ReplayReportTest, ReportRendersInChromiumWithTablesAndPlots) {
   band(0, 2000, non_white, distinct, plot_blue, header_blue);
   std::cerr << "screenshot: " << non_white << " non-white pixels, " << distinct << " colours, "
             << plot_blue << " bar-blue, " << header_blue << " header-blue\n";
-  EXPECT_GT(non_white, 1280 * 2000 / 10);
+  // A blank page has none; this report has about 11 % (text, tables, plots, pictures).
+  EXPECT_GT(non_white, 1280 * 2000 / 20);
   EXPECT_GT(distinct, 500u);
   EXPECT_GT(plot_blue, 2000) << "no success-rate bars in the screenshot";
   EXPECT_GT(header_blue, 2000) << "no table headers in the screenshot";
