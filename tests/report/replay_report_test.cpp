@@ -101,19 +101,27 @@ bool ReplayReportTest::keep_ = false;
 
 bool body_blue(const Rgb& c) { return c[2] - c[0] > 45 && c[2] - c[1] > 25 && c[2] > 60; }
 
-/// Column of the robot in a frame: centroid x of its body-blue pixels, and their count.
-std::pair<double, int> robot_column(const RgbImage& frame) {
-  double sum = 0;
-  int n = 0;
+/// Where the robot is in a frame: the centroid of its body-blue pixels, and their count.
+struct RobotPixels {
+  double x = -1, y = -1;
+  int count = 0;
+};
+RobotPixels robot_pixels(const RgbImage& frame) {
+  RobotPixels p{0, 0, 0};
   for (int y = 0; y < frame.height; ++y) {
     for (int x = 0; x < frame.width; ++x) {
       if (body_blue(frame.at(x, y))) {
-        sum += x;
-        ++n;
+        p.x += x;
+        p.y += y;
+        ++p.count;
       }
     }
   }
-  return {n ? sum / n : -1.0, n};
+  if (p.count) {
+    p.x /= p.count;
+    p.y /= p.count;
+  }
+  return p;
 }
 
 TEST_F(ReplayReportTest, ReplayVideoShowsTheRobotDrivingAlongItsPath) {
@@ -170,16 +178,16 @@ TEST_F(ReplayReportTest, ReplayVideoShowsTheRobotDrivingAlongItsPath) {
   EXPECT_EQ(decoded, expected);
   // Four frames about 3 s apart: at 0.2 m/s the robot moves about 0.6 m between them, towards
   // +x, which the overview camera (from the robot's right) shows as rightwards.
-  std::vector<double> columns;
+  std::vector<RobotPixels> seen;
   for (int k : {1, 1 + (expected - 1) / 3, 1 + 2 * (expected - 1) / 3, expected}) {
     char name[32];
     std::snprintf(name, sizeof name, "f_%03d.png", k);
     const RgbImage frame = read_png(frames / name);
     ASSERT_EQ(frame.width, 320);
     ASSERT_EQ(frame.height, 180);
-    const auto [column, count] = robot_column(frame);
-    EXPECT_GT(count, 40) << name << ": too few body-blue pixels, the robot is not in the frame";
-    columns.push_back(column);
+    const RobotPixels robot = robot_pixels(frame);
+    EXPECT_GT(robot.count, 40) << name << ": too few body-blue pixels, the robot is not there";
+    seen.push_back(robot);
     // The rest is terrain and sky: sand-coloured pixels (red well above blue) cover a lot.
     int sand = 0;
     for (int y = 0; y < frame.height; ++y) {
@@ -190,12 +198,16 @@ TEST_F(ReplayReportTest, ReplayVideoShowsTheRobotDrivingAlongItsPath) {
     }
     EXPECT_GT(sand, frame.width * frame.height / 5) << name << ": no terrain";
   }
-  for (size_t i = 1; i < columns.size(); ++i) {
-    EXPECT_GT(columns[i], columns[i - 1] + 3.0) << "frame " << i << " did not move right";
+  for (size_t i = 1; i < seen.size(); ++i) {
+    EXPECT_GT(seen[i].x, seen[i - 1].x + 3.0) << "frame " << i << " did not move right";
   }
-  EXPECT_GT(columns.back() - columns.front(), 25.0);
-  std::cerr << "robot column in 4 frames over 9 s: " << columns[0] << ", " << columns[1] << ", "
-            << columns[2] << ", " << columns[3] << " px\n";
+  EXPECT_GT(seen.back().x - seen.front().x, 25.0);
+  // It climbed onto the step (z from 0.085 to about 0.28 m): drawn higher at the end.
+  EXPECT_GT(rows.back().p_WR.z(), 0.25);
+  EXPECT_LT(seen.back().y, seen.front().y - 10.0);
+  for (const RobotPixels& r : seen) {
+    std::cerr << "robot pixels: " << r.count << " at (" << r.x << ", " << r.y << ")\n";
+  }
 
   // A still with the follow camera keeps the robot near the middle of the picture.
   const fs::path still = dir_ / "still.png";
@@ -204,9 +216,10 @@ TEST_F(ReplayReportTest, ReplayVideoShowsTheRobotDrivingAlongItsPath) {
                " --at 6 --width 320 --height 180 > " + log.string() + " 2>&1"),
             0)
       << read_text(log);
-  const auto [column, count] = robot_column(read_png(still));
-  EXPECT_GT(count, 300);
-  EXPECT_NEAR(column, 160, 50);
+  const RobotPixels centred = robot_pixels(read_png(still));
+  EXPECT_GT(centred.count, 300);
+  EXPECT_NEAR(centred.x, 160, 50);
+  EXPECT_NEAR(centred.y, 90, 40);
 }
 
 TEST_F(ReplayReportTest, ReportRendersInChromiumWithTablesAndPlots) {
@@ -253,7 +266,7 @@ TEST_F(ReplayReportTest, ReportRendersInChromiumWithTablesAndPlots) {
       std::string("timeout 120 ") + kChromium +
       " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
       " --disable-background-networking --disable-component-update --disable-sync"
-      " --hide-scrollbars --user-data-dir=" +
+      " --disable-dev-shm-usage --hide-scrollbars --user-data-dir=" +
       profile.string() + " --screenshot=" + shot.string() + " --window-size=1280,2000 file://" +
       fs::absolute(html).string() + " > " + (dir_ / "chromium.log").string() + " 2>&1";
   ASSERT_EQ(sh(chromium), 0) << read_text(dir_ / "chromium.log");
