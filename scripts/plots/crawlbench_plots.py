@@ -152,7 +152,15 @@ def plot_tilt(rows, scenario_order, out_dir):
             "title": "Distributions of max |pitch|, max |roll| and max tilt per trial"}
 
 
-def plot_parameter(rows, column, out_dir, confidence):
+def summary_bins(summary, key):
+    """The harness' bins of a parameter over all scenarios (summary.json), or None."""
+    for p in (summary.get("overall") or {}).get("parameters") or []:
+        if p.get("parameter") == key:
+            return p.get("bins") or None
+    return None
+
+
+def plot_parameter(rows, column, out_dir, confidence, summary):
     key = column[len("param."):]
     points = [(number(r.get(column)), r) for r in rows if r.get(column) not in (None, "")]
     numeric = all(v is not None for v, _ in points)
@@ -181,14 +189,26 @@ def plot_parameter(rows, column, out_dir, confidence):
         labels = names
         centres = list(range(len(names)))
     rates, err_lo, err_hi = [], [], []
-    for _, members in groups:
-        n = len(members)
-        s = sum(1 for r in members if r.get("outcome") == "success")
-        rate = s / n if n else 0.0
-        lo, hi = wilson(s, n, confidence)
-        rates.append(rate)
-        err_lo.append(rate - lo)
-        err_hi.append(hi - rate)
+    bins = summary_bins(summary, key)
+    if numeric and bins and all(isinstance(b.get("lower"), (int, float)) for b in bins):
+        # The same bins and intervals as the summary table.
+        centres = [(b["lower"] + (b.get("upper") if b.get("upper") is not None else b["lower"]))
+                   / 2 for b in bins]
+        for b in bins:
+            rate = b.get("success_rate") or 0.0
+            interval = b.get("success_interval") or {}
+            rates.append(rate)
+            err_lo.append(max(0.0, rate - interval.get("lower", rate)))
+            err_hi.append(max(0.0, interval.get("upper", rate) - rate))
+    else:
+        for _, members in groups:
+            n = len(members)
+            s = sum(1 for r in members if r.get("outcome") == "success")
+            rate = s / n if n else 0.0
+            lo, hi = wilson(s, n, confidence)
+            rates.append(rate)
+            err_lo.append(max(0.0, rate - lo))
+            err_hi.append(max(0.0, hi - rate))
     ax1.errorbar(centres, rates, yerr=[err_lo, err_hi], fmt="o-", capsize=4, color="#4a78c2")
     ax1.set_ylim(-0.05, 1.05)
     ax1.set_xlabel(key)
@@ -316,7 +336,7 @@ def main():
     columns = list(rows[0].keys()) if rows else []
     for column in columns:
         if column.startswith("param."):
-            made = plot_parameter(rows, column, args.out, confidence)
+            made = plot_parameter(rows, column, args.out, confidence, summary)
             if made:
                 plots.append(made)
     outcomes = {r.get("trial_id"): r.get("outcome", "") for r in rows}
