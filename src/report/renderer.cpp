@@ -77,25 +77,38 @@ Camera orbit_camera(const Vec3& target_W, double distance_m, double azimuth_rad,
 }
 
 Camera overview_camera(std::span<const Vec3> path_W, double aspect) {
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  // The path's main direction (start to end; +x if it hardly moved): the camera looks at it
+  // from its right-hand side, so the motion runs left to right across the image.
+  double heading = 0.0;
+  if (path_W.size() > 1) {
+    const Vec3 d = path_W.back() - path_W.front();
+    if (std::hypot(d.x(), d.y()) > 0.1) heading = std::atan2(d.y(), d.x());
+  }
+  const Vec3 along(std::cos(heading), std::sin(heading), 0.0);
+  const Vec3 across(-along.y(), along.x(), 0.0);
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());  // (along, across, z)
   Vec3 hi = -lo;
   for (const Vec3& p : path_W) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
+    const Vec3 q(p.dot(along), p.dot(across), p.z());
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
   }
   if (path_W.empty()) lo = hi = Vec3::Zero();
   constexpr double kMargin_m = 0.7;  // the robot's half length plus flippers, and some room
-  const Vec3 centre = 0.5 * (lo + hi);
-  const double half_x = 0.5 * (hi.x() - lo.x()) + kMargin_m;
-  const double half_y = 0.5 * (hi.y() - lo.y()) + kMargin_m;
+  const Vec3 mid = 0.5 * (lo + hi);
+  const Vec3 centre = mid.x() * along + mid.y() * across + Vec3(0, 0, mid.z());
+  const double half_along = 0.5 * (hi.x() - lo.x()) + kMargin_m;
+  const double half_across = 0.5 * (hi.y() - lo.y()) + kMargin_m;
   const double half_z = 0.5 * (hi.z() - lo.z()) + 0.4;
   const double fov_v = core::deg_to_rad(40.0);
   const double tan_v = std::tan(fov_v / 2);
   const double tan_h = tan_v * aspect;
-  // Seen from the side, x runs across the image, z (and y, foreshortened) up it.
+  // Seen from the side, the path runs across the image, z (and the across extent,
+  // foreshortened) up it.
   const double distance =
-      std::max({half_x / tan_h, (half_z + 0.5 * half_y) / tan_v, 2.0}) * 1.1 + half_y;
-  return orbit_camera(centre, distance, core::deg_to_rad(70.0), core::deg_to_rad(25.0), fov_v);
+      std::max({half_along / tan_h, (half_z + 0.5 * half_across) / tan_v, 2.0}) * 1.1 + half_across;
+  return orbit_camera(centre, distance, heading + core::deg_to_rad(70.0), core::deg_to_rad(25.0),
+                      fov_v);
 }
 
 SceneRenderer::SceneRenderer(std::shared_ptr<const sensors::EmbreeDevice> device,

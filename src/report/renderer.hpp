@@ -43,7 +43,8 @@ Camera orbit_camera(const core::Vec3& target_W, double distance_m, double azimut
                     double elevation_rad, double vertical_fov_rad = core::deg_to_rad(40.0));
 
 /// A fixed camera that sees the whole path (points in W) with a margin for the robot, from
-/// the side (the robot's right, -y) and slightly behind, for an image of the given aspect
+/// the right-hand side of the path's main direction (start to end; for a path along +x, from
+/// -y) and 20 deg behind, so the motion runs left to right, for an image of the given aspect
 /// ratio (width / height).
 Camera overview_camera(std::span<const core::Vec3> path_W, double aspect);
 

@@ -92,6 +92,23 @@ TEST_F(RendererTest, RaisedFlipperIsDrawnHigher) {
   EXPECT_LT(raised.y, flat.y - 3);  // image y runs down
 }
 
+TEST_F(RendererTest, OverviewCameraShowsAnyPathLeftToRight) {
+  // A path along +y (heading 90 deg): seen from its right-hand side (+x), so the robot at the
+  // end is to the right of the robot at the start, both in the picture.
+  harness::TrajectoryRow start, end;
+  start.p_WR = core::Vec3(-1.0, -1.0, 0.085);
+  start.yaw_rad = end.yaw_rad = core::kPi / 2;
+  end.p_WR = core::Vec3(-1.0, 1.5, 0.085);
+  const std::vector<core::Vec3> path = {start.p_WR, end.p_WR};
+  const Camera camera = overview_camera(path, 240.0 / 160.0);
+  EXPECT_GT(camera.eye_W.x(), -1.0 + 2.0);  // on the +x side
+  const Blob a = find(draw(start, camera), body_blue);
+  const Blob b = find(draw(end, camera), body_blue);
+  ASSERT_GT(a.count, 20);
+  ASSERT_GT(b.count, 20);
+  EXPECT_GT(b.x, a.x + 60);
+}
+
 TEST_F(RendererTest, TopDownImageMapsHeightsAndDrawsThePath) {
   const terrain::HeightOracle oracle(mesh);
   std::vector<harness::TrajectoryRow> path(2);
