@@ -10,10 +10,18 @@
 
 namespace crawlbench::report {
 
-Camera follow_camera(const harness::TrajectoryRow& row) {
+double path_heading(const std::vector<harness::TrajectoryRow>& trajectory) {
+  if (trajectory.size() < 2) return trajectory.empty() ? 0.0 : trajectory.front().yaw_rad;
+  const core::Vec3 d = trajectory.back().p_WR - trajectory.front().p_WR;
+  if (std::hypot(d.x(), d.y()) < 0.1) return trajectory.front().yaw_rad;
+  return std::atan2(d.y(), d.x());
+}
+
+Camera follow_camera(const harness::TrajectoryRow& row, double heading_rad) {
   // Fixed in direction (not turning with the robot's yaw), so the terrain's motion is seen.
-  const core::Vec3 target = row.p_WR + core::Vec3(0.15, 0.0, 0.05);
-  return orbit_camera(target, 2.6, core::deg_to_rad(55.0), core::deg_to_rad(22.0));
+  const core::Vec3 ahead(std::cos(heading_rad), std::sin(heading_rad), 0.0);
+  const core::Vec3 target = row.p_WR + 0.15 * ahead + core::Vec3(0.0, 0.0, 0.05);
+  return orbit_camera(target, 2.6, heading_rad + core::deg_to_rad(55.0), core::deg_to_rad(22.0));
 }
 
 TopDownImage top_down_picture(const RecordedTrial& trial, int max_pixels) {
@@ -52,7 +60,7 @@ RgbImage perspective_picture(SceneRenderer& renderer, const RecordedTrial& trial
   const harness::TrajectoryRow row = state_at(trial.trajectory, t_s);
   Camera camera;
   if (mode == CameraMode::kFollow) {
-    camera = follow_camera(row);
+    camera = follow_camera(row, path_heading(trial.trajectory));
   } else {
     std::vector<core::Vec3> path;
     for (const auto& r : trial.trajectory) path.push_back(r.p_WR);

@@ -17,12 +17,17 @@ namespace crawlbench::report {
 
 /// How a perspective view follows the robot.
 enum class CameraMode {
-  kFollow,    ///< from behind-right of the robot, 2.6 m away, fixed in direction, moving along
+  kFollow,    ///< behind-right of the robot, 2.6 m away, fixed in direction, moving along
   kOverview,  ///< fixed for the whole trial, seeing the whole path from the side
 };
 
-/// A camera following the robot at a recorded row (see CameraMode::kFollow).
-Camera follow_camera(const harness::TrajectoryRow& row);
+/// The main direction of a trajectory in W, rad: start to end (the first yaw if it hardly
+/// moved).
+double path_heading(const std::vector<harness::TrajectoryRow>& trajectory);
+
+/// A camera following the robot at a recorded row (see CameraMode::kFollow): 55 deg round
+/// from straight behind (along `heading_rad`) towards the right, 22 deg above.
+Camera follow_camera(const harness::TrajectoryRow& row, double heading_rad);
 
 /// The top-down height image of the trial's terrain with its path (if recorded) drawn on it.
 TopDownImage top_down_picture(const RecordedTrial& trial, int max_pixels = 900);
