@@ -22,6 +22,8 @@ packages=(
   libxml2-utils python3-junitparser sqlite3
   # reports
   python3 python3-matplotlib python3-numpy
+  # replays (video encoding) and the report test (headless browser)
+  ffmpeg chromium
 )
 
 if [[ $(id -u) -ne 0 ]]; then

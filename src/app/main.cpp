@@ -8,6 +8,8 @@
 #include "app/commands.hpp"
 #include "app/gate_command.hpp"
 #include "app/merge_command.hpp"
+#include "app/replay_command.hpp"
+#include "app/report_command.hpp"
 #include "app/run_command.hpp"
 #include "app/terrain_command.hpp"
 #include "core/config_reader.hpp"
@@ -40,6 +42,8 @@ int main(int argc, char** argv) {
   crawlbench::app::add_merge_command(app, result);
   crawlbench::app::add_gate_command(app, result);
   crawlbench::app::add_terrain_command(app, result);
+  crawlbench::app::add_report_command(app, result);
+  crawlbench::app::add_replay_command(app, result);
   crawlbench::app::add_bench_command(app, result);
 
   try {
