@@ -98,7 +98,9 @@ struct Reader {
 
   std::optional<fs::path> find_terrain(const std::string& name, const fs::path& base) {
     std::vector<fs::path> dirs = options.terrain_dirs;
-    for (fs::path d = fs::absolute(base);; d = d.parent_path()) {
+    // A suite given as a bare file name has an empty folder: it is the working directory.
+    for (fs::path d = base.empty() ? fs::current_path() : fs::absolute(base);;
+         d = d.parent_path()) {
       dirs.push_back(d / "terrains");
       if (d == d.parent_path()) break;
     }

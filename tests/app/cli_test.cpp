@@ -153,3 +153,27 @@ TEST_F(CliTest, ValidateDirectoryIsAnError) {
 }
 
 }  // namespace
+
+// A suite named by a bare file name from its own folder (`cd suites && crawlbench run s.yaml`):
+// its folder is the empty path, and the terrain lookup must still walk up from the working
+// directory instead of failing to make "" absolute.
+TEST_F(CliTest, SuiteGivenAsBareFileNameFindsItsNamedTerrain) {
+  std::filesystem::create_directories(dir_ / "terrains");
+  write("terrains/little_step.yaml", "kind: terrain\ntype: step\nheight_m: 0.1\ndistance_m: 1.0\n");
+  write("bare.yaml",
+        "kind: suite\nname: bare\nsuccess: {goal: {x_min_m: 2.0}, time_limit_s: 5}\n"
+        "scenarios:\n  - {name: s, terrain: little_step, trials: 2}\n");
+  const std::string command = "cd " + dir_.string() + " && " + std::string(CRAWLBENCH_BINARY) +
+                              " run bare.yaml --list 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  std::array<char, 4096> buffer{};
+  size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    output.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << output;
+  EXPECT_TRUE(contains(output, "s#1")) << output;
+}
