@@ -43,6 +43,9 @@ core::Pose interpolate_pose(const core::Pose& a, const core::Pose& b, double s) 
 
 Lidar::Lidar(LidarConfig config, const core::Pose& X_RL) : config_(std::move(config)), X_RL_(X_RL) {
   validate(config_);
+  // The mast (mount_offset_m) shifts the sensor along R's axes.
+  X_RL_.translation() +=
+      core::Vec3(config_.mount_offset_m[0], config_.mount_offset_m[1], config_.mount_offset_m[2]);
   if (config_.pattern == ScanPattern::kSpinning) {
     // Column-major order (all channels of a column, then the next column): a column fires at
     // once, so consecutive rays share a time and a pose, and packets of them are coherent.

@@ -39,6 +39,12 @@ std::vector<std::string> rule_violations(const LidarConfig& c) {
     problems.push_back("max_elevation_deg must be > min_elevation_deg");
   }
   if (c.rays_per_scan() < 1) problems.push_back("the scan pattern gives no rays");
+  for (double offset : c.mount_offset_m) {
+    if (!(std::abs(offset) <= 2.0)) {
+      problems.push_back("mount_offset_m components must be in [-2, 2] m (got " + fmt(offset) +
+                         ")");
+    }
+  }
   return problems;
 }
 
@@ -142,6 +148,12 @@ LidarConfig read_lidar_config(const core::ConfigNode& node) {
   node.read("dropout_at_max_range", c.dropout_at_max_range, Range::closed(0.0, 1.0));
   node.read("rolling_shutter", c.rolling_shutter);
   node.read("drop_self_returns", c.drop_self_returns);
+  if (node.has("mount_offset_m")) {
+    std::vector<double> offset;
+    node.read("mount_offset_m", offset, Range::closed(-2.0, 2.0));
+    if (offset.size() != 3) node.error_at("mount_offset_m", "expected three numbers [x, y, z]");
+    for (size_t k = 0; k < 3 && k < offset.size(); ++k) c.mount_offset_m[k] = offset[k];
+  }
   for (const std::string& problem : rule_violations(c)) node.error(problem);
   return c;
 }

@@ -1,12 +1,13 @@
 #pragma once
 /// Configuration of a synthetic 3D LiDAR: its scan pattern, range limits and noise model.
 /// Angles are radians inside (YAML keys in degrees end in _deg). The mount pose X_RL (sensor
-/// frame L in the robot frame R) is not part of this config: it is the URDF's lidar_link pose
-/// and is handed to sensors::Lidar by whoever loaded the robot.
+/// frame L in the robot frame R) is the URDF's lidar_link pose, handed to sensors::Lidar by
+/// whoever loaded the robot; this config can only shift it (mount_offset_m, a mast).
 ///
 /// Sensor frame L: x forward, y left, z up (the rotation axis of a spinning sensor); elevation
 /// is measured from the x-y plane (positive up), azimuth about z from x (counter-clockwise).
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,14 @@ struct LidarConfig {
   /// True: returns from the robot's own links are dropped (a driver's self-filter); the links
   /// still occlude what lies behind them. False: they are reported like any other return.
   bool drop_self_returns = true;
+
+  // ---- mount ----
+  /// The sensor sits this far from the URDF's lidar_link, along the axes of R, m, each in
+  /// [-2, 2]: a mast that neither the physics nor the ray scene models (the housing mesh is
+  /// left out of the ray scene anyway). Default 0: the URDF's mount. The crawler's URDF puts
+  /// the sensor 0.06 m above the chassis; there the body hides the ground within ~1 m ahead and
+  /// ~0.75 m beside it, the whole controller map (src/sensors/README.md, "Mount").
+  std::array<double, 3> mount_offset_m{0.0, 0.0, 0.0};
 
   /// Seconds per scan (1 / rotation_rate_hz).
   double scan_period_s() const { return 1.0 / rotation_rate_hz; }

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/frames.hpp"
+#include "sensors/lidar.hpp"
 
 namespace crawlbench::sensors {
 namespace {
@@ -100,6 +101,25 @@ TEST(LidarConfig, MaxRangeMustExceedMinRange) {
   EXPECT_THROW(read("min_range_m: 5\nmax_range_m: 2\n"), core::ConfigError);
   LidarConfig c;
   c.max_range_m = 0.1;
+  EXPECT_THROW(validate(c), core::InputError);
+}
+
+TEST(LidarConfig, MountOffsetIsReadAndShiftsTheSensor) {
+  EXPECT_EQ(LidarConfig{}.mount_offset_m, (std::array<double, 3>{0.0, 0.0, 0.0}));
+  const LidarConfig c = read("mount_offset_m: [0.01, -0.02, 0.19]\n");
+  EXPECT_EQ(c.mount_offset_m, (std::array<double, 3>{0.01, -0.02, 0.19}));
+  // The mast adds to the URDF's lidar_link pose along R's axes, whatever that pose's rotation.
+  const core::Pose X_RL_urdf = core::make_pose(core::Vec3(0.1, 0.0, 0.15), 0.0, 0.3, 0.0);
+  const Lidar lidar(c, X_RL_urdf);
+  EXPECT_TRUE(lidar.X_RL().translation().isApprox(core::Vec3(0.11, -0.02, 0.34), 1e-12));
+  EXPECT_TRUE(lidar.X_RL().linear().isApprox(X_RL_urdf.linear(), 1e-12));
+}
+
+TEST(LidarConfig, MountOffsetNeedsThreeComponentsWithinTwoMetres) {
+  EXPECT_THROW(read("mount_offset_m: [0, 0.19]\n"), core::ConfigError);
+  EXPECT_THROW(read("mount_offset_m: [0, 0, 2.5]\n"), core::ConfigError);
+  LidarConfig c;
+  c.mount_offset_m[2] = -3.0;
   EXPECT_THROW(validate(c), core::InputError);
 }
 
