@@ -17,6 +17,8 @@ function(crawlbench_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main
                                         crawlbench_options)
+  # Helpers shared by tests of several layers: #include "common/...".
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     CRAWLBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CRAWLBENCH_BINARY="$<TARGET_FILE:crawlbench>")

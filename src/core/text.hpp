@@ -19,6 +19,13 @@ std::optional<std::string> closest_match(std::string_view word,
 /// "a, b or c" — a human list.
 std::string join_or(std::span<const std::string> words);
 
+/// Text made safe inside XML or HTML elements and attributes: & < > " ' become entities and
+/// control characters other than tab and newlines (not allowed in XML 1.0) are dropped.
+std::string escape_xml(std::string_view text);
+
+/// The current UTC time formatted with strftime's `format` (default ISO 8601, "...T...Z").
+std::string utc_timestamp(const char* format = "%Y-%m-%dT%H:%M:%SZ");
+
 /// Joins with a separator.
 std::string join(std::span<const std::string> words, std::string_view separator);
 

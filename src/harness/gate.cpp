@@ -55,16 +55,6 @@ std::optional<double> optional_number(const json& j) {
   return std::nullopt;
 }
 
-json read_json(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw core::FileError("cannot read " + file.string());
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw core::FileError(file.string() + ": not valid JSON: " + e.what());
-  }
-}
-
 /// A scenario object of summary.json (or of a baseline file) as the gate sees it.
 GateScenario scenario_from_summary(const json& s, const std::string& where) {
   GateScenario g;
@@ -267,14 +257,14 @@ GateRun read_gate_run(const fs::path& path) {
         throw core::InputError(path.string() + " is not a results folder: no " + name);
       }
     }
-    GateRun run =
-        gate_run_from_records(read_json(path / "run.json"), read_records(path / "trials.jsonl"));
+    GateRun run = gate_run_from_records(read_json_file(path / "run.json"),
+                                        read_records(path / "trials.jsonl"));
     run.source = path.string();
     return run;
   }
   if (!fs::exists(path, ec))
     throw core::InputError("no such baseline or results: " + path.string());
-  const json j = read_json(path);
+  const json j = read_json_file(path);
   if (!j.is_object() || !j.contains("scenarios") || !j["scenarios"].is_array()) {
     throw core::InputError(path.string() +
                            " is neither a summary.json nor a baseline file (no \"scenarios\")");

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "harness/aggregate.hpp"
 #include "harness/records.hpp"
 
@@ -82,15 +83,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
-}
 
 /// A prepared statement: binds by position (1-based), steps, finalises on destruction.
 class Statement {
@@ -173,16 +165,6 @@ std::string seed_text(const json& seed) {
   return seed.is_string() ? seed.get<std::string>() : "0";
 }
 
-json read_json(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw core::FileError("cannot read " + file.string());
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw core::FileError(file.string() + ": not valid JSON: " + e.what());
-  }
-}
-
 }  // namespace
 
 History::History(const fs::path& file) : file_(file) {
@@ -228,7 +210,7 @@ void History::exec(const std::string& sql) {
 }
 
 int64_t History::append_run(const fs::path& results_dir) {
-  const json context = read_json(results_dir / "run.json");
+  const json context = read_json_file(results_dir / "run.json");
   std::vector<json> records = read_records(results_dir / "trials.jsonl");
   const auto order = context.value("scenario_order", std::vector<std::string>{});
   sort_records(records, order);
@@ -259,7 +241,7 @@ int64_t History::append_run(const fs::path& results_dir) {
                        "successes = ?, errors = ? WHERE run_id = ?",
                        file_);
       update.text(1, results)
-          .text(2, utc_now())
+          .text(2, core::utc_timestamp())
           .number(3, overall["trials"])
           .number(4, overall["successes"])
           .number(5, overall["errors"])
@@ -283,7 +265,7 @@ int64_t History::append_run(const fs::path& results_dir) {
           .text(9, context.value("host", ""))
           .text(10, context.value("command_line", ""))
           .text(11, results)
-          .text(12, utc_now())
+          .text(12, core::utc_timestamp())
           .number(13, overall["trials"])
           .number(14, overall["successes"])
           .number(15, overall["errors"])
@@ -371,7 +353,7 @@ void History::record_gate(int64_t run_id, const GateReport& report) {
                      "INSERT INTO gates (run_id, gated_at, verdict, baseline, confidence, checks, "
                      "failed, report_json) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
                      file_);
-    insert.integer(1, run_id).text(2, utc_now()).text(3, verdict);
+    insert.integer(1, run_id).text(2, core::utc_timestamp()).text(3, verdict);
     if (report.baseline.empty()) {
       insert.null(4);
     } else {

@@ -5,6 +5,8 @@
 #include <map>
 #include <sstream>
 
+#include "core/text.hpp"
+
 namespace crawlbench::harness {
 namespace {
 
@@ -22,39 +24,10 @@ std::string timestamp(const std::string& started_at) {
 }
 
 std::string attribute(const char* name, const std::string& value) {
-  return std::string(" ") + name + "=\"" + xml_escape(value) + "\"";
+  return std::string(" ") + name + "=\"" + core::escape_xml(value) + "\"";
 }
 
 }  // namespace
-
-std::string xml_escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char ch : text) {
-    const auto u = static_cast<unsigned char>(ch);
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        if (u < 0x20 && ch != '\t' && ch != '\n' && ch != '\r') break;
-        out += ch;
-    }
-  }
-  return out;
-}
 
 std::string junit_xml(const GateReport& report, const GateRun& candidate) {
   // Testcases: the run's scenarios (and baseline scenarios missing from it), then the globs
@@ -123,10 +96,10 @@ std::string junit_xml(const GateReport& report, const GateRun& candidate) {
     }
     if (!type.empty()) {
       out << "      <failure" << attribute("message", message) << attribute("type", type) << ">"
-          << xml_escape(failed_text) << "</failure>\n";
+          << core::escape_xml(failed_text) << "</failure>\n";
     }
     if (all_text.empty()) all_text = "no check applies to this scenario\n";
-    out << "      <system-out>" << xml_escape(all_text) << "</system-out>\n";
+    out << "      <system-out>" << core::escape_xml(all_text) << "</system-out>\n";
     out << "    </testcase>\n";
   }
   out << "  </testsuite>\n</testsuites>\n";

@@ -13,8 +13,4 @@ namespace crawlbench::harness {
 /// The junit.xml text of a gate report on `candidate` (whose wall times and context it uses).
 std::string junit_xml(const GateReport& report, const GateRun& candidate);
 
-/// `text` escaped for XML character data and attribute values (&, <, >, ", '); characters
-/// XML 1.0 forbids (control characters other than tab, newline, carriage return) dropped.
-std::string xml_escape(const std::string& text);
-
 }  // namespace crawlbench::harness

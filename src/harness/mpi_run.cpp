@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "harness/records.hpp"
 #include "harness/scheduler.hpp"
 
@@ -104,15 +105,6 @@ class MpiSession {
   bool owner_ = false;
   int rank_ = 0, size_ = 1;
 };
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
-}
 
 double thread_cpu_seconds() {
   timespec t{};
@@ -345,7 +337,7 @@ void coordinate(const MpiSession& mpi, const std::string& setup, const SuiteSpec
     }
   }
   QueueLog log(log_file);
-  log.line("# " + utc_now() + " run with " + std::to_string(mpi.size()) +
+  log.line("# " + core::utc_timestamp() + " run with " + std::to_string(mpi.size()) +
            " ranks; lines: <rank> <trial id> handed out");
 
   std::string setup_text = setup;

@@ -169,6 +169,16 @@ std::string record_line(const json& record) {
   return record.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
+json read_json_file(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw core::FileError("cannot read " + file.string());
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw core::FileError(file.string() + ": not valid JSON: " + e.what());
+  }
+}
+
 std::vector<json> read_records(const fs::path& file, size_t* dropped) {
   std::vector<json> records;
   if (dropped) *dropped = 0;

@@ -30,6 +30,10 @@ nlohmann::json without_wall_time(nlohmann::json record);
 /// One line of trials.jsonl (compact, '\n'-terminated).
 std::string record_line(const nlohmann::json& record);
 
+/// Reads one JSON file of a results folder (run.json, summary.json, a baseline). Throws
+/// core::FileError naming the file when it is missing or not valid JSON.
+nlohmann::json read_json_file(const std::filesystem::path& file);
+
 /// Reads trials.jsonl. A last line cut short by a kill is dropped (counted in `dropped`);
 /// a bad line elsewhere throws core::FileError naming the file and line.
 std::vector<nlohmann::json> read_records(const std::filesystem::path& file,

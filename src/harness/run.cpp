@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/text.hpp"
 #include "core/version.hpp"
 #include "harness/aggregate.hpp"
 #include "harness/progress.hpp"
@@ -22,29 +23,10 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string utc_now(const char* format) {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buffer[64];
-  std::strftime(buffer, sizeof buffer, format, &tm);
-  return buffer;
-}
-
 std::string host_name() {
   char buffer[256] = {};
   if (gethostname(buffer, sizeof buffer - 1) != 0) return "unknown";
   return buffer;
-}
-
-json read_json_file(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw core::FileError("cannot read " + file.string());
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw core::FileError(file.string() + ": not valid JSON: " + e.what());
-  }
 }
 
 json build_context() {
@@ -66,7 +48,7 @@ json run_context(const SuiteSpec& suite, const RunOptions& options, int jobs) {
   j["statistics"] = {{"confidence", suite.statistics.confidence},
                      {"reliability_confidence", suite.statistics.reliability_confidence},
                      {"bins", suite.statistics.bins}};
-  j["started_at"] = utc_now("%Y-%m-%dT%H:%M:%SZ");
+  j["started_at"] = core::utc_timestamp();
   j["host"] = host_name();
   j["command_line"] = options.command_line;
   j["selection"] = {{"filter", options.selection.filter},
@@ -182,9 +164,10 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
   }
   // Built before any file is written, so a suite the runner refuses leaves no half-made folder.
   std::unique_ptr<TrialRunner> runner = factory(suite);
-  const fs::path dir = options.output_dir.empty()
-                           ? fs::path("results") / (suite.name + "-" + utc_now("%Y%m%dT%H%M%SZ"))
-                           : options.output_dir;
+  const fs::path dir =
+      options.output_dir.empty()
+          ? fs::path("results") / (suite.name + "-" + core::utc_timestamp("%Y%m%dT%H%M%SZ"))
+          : options.output_dir;
   report.output_dir = dir;
   const int jobs = options.jobs > 0 ? options.jobs : default_jobs();
   const fs::path records_file = dir / "trials.jsonl";
@@ -341,7 +324,7 @@ size_t merge_results(const std::vector<fs::path>& inputs, const fs::path& output
   write_file_atomically(output_dir / "trials.jsonl", lines);
   json context = first;
   context["merged_from"] = sources;
-  context["merged_at"] = utc_now("%Y-%m-%dT%H:%M:%SZ");
+  context["merged_at"] = core::utc_timestamp();
   write_file_atomically(output_dir / "run.json",
                         context.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
   const fs::path suite_copy = inputs[0] / "suite.yaml";

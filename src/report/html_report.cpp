@@ -13,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "core/frames.hpp"
+#include "core/text.hpp"
 #include "harness/records.hpp"
 #include "report/height_image.hpp"
 #include "report/pictures.hpp"
@@ -87,13 +88,13 @@ std::string outcomes_cell(const json& g) {
     if (!s.empty()) s += ", ";
     s += name + " " + text_of(count);
   }
-  return html_escape(s);
+  return core::escape_xml(s);
 }
 
 std::string image_tag(const std::vector<uint8_t>& png, const std::string& alt, int max_width = 0) {
   std::string style =
       max_width > 0 ? " style=\"max-width:" + std::to_string(max_width) + "px\"" : "";
-  return "<img alt=\"" + html_escape(alt) + "\"" + style + " src=\"" + data_uri(png) + "\">";
+  return "<img alt=\"" + core::escape_xml(alt) + "\"" + style + " src=\"" + data_uri(png) + "\">";
 }
 
 std::string figure(const std::vector<uint8_t>& png, const std::string& caption, int max_width = 0) {
@@ -101,7 +102,7 @@ std::string figure(const std::vector<uint8_t>& png, const std::string& caption, 
   const std::string style =
       max_width > 0 ? " style=\"width:" + std::to_string(max_width) + "px;max-width:100%\"" : "";
   return "<figure" + style + ">" + image_tag(png, caption, max_width) + "<figcaption>" +
-         html_escape(caption) + "</figcaption></figure>\n";
+         core::escape_xml(caption) + "</figcaption></figure>\n";
 }
 
 std::vector<uint8_t> read_bytes(const fs::path& file) {
@@ -217,36 +218,12 @@ std::string trial_pictures(const ResultsFolder& results, const std::string& tria
     const std::string w = "no pictures of " + trial_id + ": " + e.what();
     stats.warnings.push_back(w);
     log << "crawlbench report: warning: " << w << "\n";
-    h << "<p class=\"warn\">" << html_escape(w) << "</p>\n";
+    h << "<p class=\"warn\">" << core::escape_xml(w) << "</p>\n";
   }
   return h.str();
 }
 
 }  // namespace
-
-std::string html_escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 fs::path find_plot_script() {
   const fs::path relative = fs::path("scripts") / "plots" / "crawlbench_plots.py";
@@ -316,14 +293,14 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
   const std::string suite = context.value("suite", results.dir().filename().string());
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>crawlbench "
        "report: "
-    << html_escape(suite) << "</title>\n<style>" << kStyle << "</style></head>\n<body>\n";
-  h << "<h1>crawlbench report: " << html_escape(suite) << "</h1>\n";
+    << core::escape_xml(suite) << "</title>\n<style>" << kStyle << "</style></head>\n<body>\n";
+  h << "<h1>crawlbench report: " << core::escape_xml(suite) << "</h1>\n";
 
   // Run metadata.
   h << "<table class=\"meta\">\n";
   auto meta_row = [&](const char* label, const json& v) {
     if (v.is_null() || (v.is_string() && v.get<std::string>().empty())) return;
-    h << "<tr><th class=\"l\">" << label << "</th><td>" << html_escape(text_of(v))
+    h << "<tr><th class=\"l\">" << label << "</th><td>" << core::escape_xml(text_of(v))
       << "</td></tr>\n";
   };
   meta_row("results folder", json(fs::absolute(results.dir()).string()));
@@ -342,7 +319,7 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
   meta_row("trials", json(results.records().size()));
   h << "</table>\n";
   for (const std::string& w : stats.warnings) {
-    h << "<p class=\"warn\">" << html_escape(w) << "</p>\n";
+    h << "<p class=\"warn\">" << core::escape_xml(w) << "</p>\n";
   }
 
   // Summary tables.
@@ -359,7 +336,7 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
        "<th>p95 max tilt (°)</th><th>mean time to goal (s)</th></tr>\n";
   auto summary_row = [&](const std::string& name, const json& g) {
     const bool all_ok = g.value("successes", 0) == g.value("trials", -1);
-    h << "<tr><td class=\"l\">" << html_escape(name) << "</td><td>" << text_of(g["trials"])
+    h << "<tr><td class=\"l\">" << core::escape_xml(name) << "</td><td>" << text_of(g["trials"])
       << "</td><td class=\"" << (all_ok ? "ok" : "bad") << "\">" << text_of(g["successes"])
       << "</td><td>" << rate_cell(g) << "</td><td>"
       << fmt(at(g, {"reliability", "demonstrated"}), 3) << "</td><td class=\"l\">"
@@ -382,11 +359,11 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
   if (overall.is_object() && overall.contains("parameters") && !overall["parameters"].empty()) {
     h << "<h3>By parameter (all scenarios)</h3>\n";
     for (const json& p : overall["parameters"]) {
-      h << "<table><tr><th class=\"l\">" << html_escape(p.value("parameter", ""))
+      h << "<table><tr><th class=\"l\">" << core::escape_xml(p.value("parameter", ""))
         << "</th><th>trials</th><th>success rate [Wilson]</th><th>collisions / trial</th>"
            "<th>p95 max |pitch| (°)</th><th>p95 max |roll| (°)</th></tr>\n";
       for (const json& b : p.value("bins", json::array())) {
-        h << "<tr><td class=\"l\">" << html_escape(text_of(b["label"])) << "</td><td>"
+        h << "<tr><td class=\"l\">" << core::escape_xml(text_of(b["label"])) << "</td><td>"
           << text_of(b["trials"]) << "</td><td>" << rate_cell(b) << "</td><td>"
           << fmt(b["collision_rate"], 2) << "</td><td>" << deg(b["p95_max_abs_pitch_rad"])
           << "</td><td>" << deg(b["p95_max_abs_roll_rad"]) << "</td></tr>\n";
@@ -407,7 +384,8 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
   if (!options.pictures) h << "<p>Pictures were turned off (--no-pictures).</p>\n";
   for (const std::string& scenario : scenario_order) {
     const std::string& id = representative[scenario];
-    h << "<h3>" << html_escape(scenario) << " <small>(" << html_escape(id) << ")</small></h3>\n";
+    h << "<h3>" << core::escape_xml(scenario) << " <small>(" << core::escape_xml(id)
+      << ")</small></h3>\n";
     if (options.pictures) h << trial_pictures(results, id, options, device, false, stats, log);
     if (trajectory_plots.count(id)) {
       h << figure(read_bytes(trajectory_plots[id]),
@@ -429,22 +407,22 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
         << options.max_failures << "); trials.csv lists them all.</p>\n";
       break;
     }
-    h << "<div class=\"failure\"><h3>" << html_escape(id) << ": <span class=\"bad\">"
-      << html_escape(r.value("outcome", "")) << "</span></h3>\n";
+    h << "<div class=\"failure\"><h3>" << core::escape_xml(id) << ": <span class=\"bad\">"
+      << core::escape_xml(r.value("outcome", "")) << "</span></h3>\n";
     if (!r.value("message", "").empty())
-      h << "<p>" << html_escape(r.value("message", "")) << "</p>\n";
+      h << "<p>" << core::escape_xml(r.value("message", "")) << "</p>\n";
     h << metrics_table(r);
     if (!results.trajectory_file(id)) {
       h << "<p class=\"warn\">No trajectory recorded for this trial. Re-run it with "
            "<code>crawlbench run SUITE --trial '"
-        << html_escape(id)
+        << core::escape_xml(id)
         << "' --record all -o DIR</code> (or the whole suite with --record failures), then "
            "<code>crawlbench replay DIR --trial '"
-        << html_escape(id) << "' --video out.mp4</code>.</p>\n";
+        << core::escape_xml(id) << "' --video out.mp4</code>.</p>\n";
     } else {
-      h << "<p>Replay: <code>crawlbench replay " << html_escape(results.dir().string())
-        << " --trial '" << html_escape(id) << "' --video "
-        << html_escape(fs::path(harness::trajectory_file_name(id)).stem().string())
+      h << "<p>Replay: <code>crawlbench replay " << core::escape_xml(results.dir().string())
+        << " --trial '" << core::escape_xml(id) << "' --video "
+        << core::escape_xml(fs::path(harness::trajectory_file_name(id)).stem().string())
         << ".mp4</code></p>\n";
     }
     if (trajectory_plots.count(id)) {

@@ -45,7 +45,4 @@ std::filesystem::path find_plot_script();
 ReportStats write_report(const ResultsFolder& results, const ReportOptions& options,
                          std::ostream& log);
 
-/// `text` with &, <, >, " escaped for HTML.
-std::string html_escape(const std::string& text);
-
 }  // namespace crawlbench::report

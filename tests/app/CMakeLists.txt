@@ -10,11 +10,7 @@ if(CRAWLBENCH_BUILD_BENCHMARKS)
   add_dependencies(bench_command_test crawlbench crawlbench_bench_all)
 endif()
 if(TARGET crawlbench_mpi)
-  crawlbench_test(mpi_run_determinism_test SOURCES mpi_run_determinism_test.cpp LABEL integration
-    DEPS nlohmann_json::nlohmann_json)
-  target_compile_definitions(mpi_run_determinism_test PRIVATE
-    CRAWLBENCH_MPIRUN="${MPIEXEC_EXECUTABLE}")
-  add_dependencies(mpi_run_determinism_test crawlbench)
+  target_compile_definitions(run_determinism_test PRIVATE CRAWLBENCH_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()
 # The gate on real physics: the paper's and the fixed controller on the 0.40 m step, 8 seeded
 # trials each (about 30 s of CPU, 15 s on two cores).

@@ -11,26 +11,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "common/command_run.hpp"
+
+namespace crawlbench {
 namespace {
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
+using testing::CommandRun;
 
-CommandRun run(const std::string& arguments) {
-  const std::string command = std::string(CRAWLBENCH_BINARY) + " " + arguments + " 2>&1";
-  CommandRun result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer{};
-  size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    result.output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+CommandRun run(const std::string& arguments) { return testing::run_crawlbench(arguments); }
 
 bool contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;
@@ -84,3 +72,4 @@ TEST(BenchCommand, MissingManifestSaysHowToGetOne) {
 }
 
 }  // namespace
+}  // namespace crawlbench

@@ -9,26 +9,14 @@
 #include <fstream>
 #include <string>
 
+#include "common/command_run.hpp"
+
+namespace crawlbench {
 namespace {
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
+using testing::CommandRun;
 
-CommandRun run(const std::string& arguments) {
-  const std::string command = std::string(CRAWLBENCH_BINARY) + " " + arguments + " 2>&1";
-  CommandRun result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer{};
-  size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    result.output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+CommandRun run(const std::string& arguments) { return testing::run_crawlbench(arguments); }
 
 bool contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;
@@ -163,17 +151,10 @@ TEST_F(CliTest, SuiteGivenAsBareFileNameFindsItsNamedTerrain) {
   write("bare.yaml",
         "kind: suite\nname: bare\nsuccess: {goal: {x_min_m: 2.0}, time_limit_s: 5}\n"
         "scenarios:\n  - {name: s, terrain: little_step, trials: 2}\n");
-  const std::string command = "cd " + dir_.string() + " && " + std::string(CRAWLBENCH_BINARY) +
-                              " run bare.yaml --list 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string output;
-  std::array<char, 4096> buffer{};
-  size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0) << output;
-  EXPECT_TRUE(contains(output, "s#1")) << output;
+  const CommandRun r = testing::run_command(
+      "cd " + dir_.string() + " && " + std::string(CRAWLBENCH_BINARY) + " run bare.yaml --list");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "s#1")) << r.output;
 }
+
+}  // namespace crawlbench

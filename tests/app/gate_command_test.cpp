@@ -19,27 +19,15 @@
 #include <sstream>
 #include <string>
 
+#include "common/command_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
+using crawlbench::testing::CommandRun;
 
-CommandRun shell(const std::string& command) {
-  CommandRun result;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer{};
-  size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    result.output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+CommandRun shell(const std::string& command) { return crawlbench::testing::run_command(command); }
 
 CommandRun crawlbench(const std::string& arguments) {
   // GITHUB_STEP_SUMMARY is cleared so that a CI job's summary does not collect test output.

@@ -1,26 +1,23 @@
-// The real physics trial through the binary: the same suite with -j1, with -j2 and as two
-// merged shards gives the same trial records, apart from the wall-time fields.
+// The real physics trial through the binary: the same suite with -j1, with -j2, as two merged
+// shards and (when MPI is built) under mpirun with two ranks gives the same trial records,
+// apart from the wall-time fields.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
+#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "common/command_run.hpp"
+
+namespace crawlbench {
 namespace {
 
 namespace fs = std::filesystem;
-
-int run(const std::string& arguments) {
-  const std::string command =
-      std::string(CRAWLBENCH_BINARY) + " " + arguments + " > /dev/null 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 // The records of a run, without the fields that measure the machine rather than the trial.
 std::vector<nlohmann::json> records(const fs::path& dir) {
@@ -35,15 +32,28 @@ std::vector<nlohmann::json> records(const fs::path& dir) {
   return out;
 }
 
-TEST(RunDeterminism, ThreadsAndShardsGiveIdenticalRecords) {
-  const fs::path dir =
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Four short real trials (flat and a 0.10 m step, drawn speeds and yaws) and their records
+// from a plain -j1 run, the reference every other way of running them must reproduce.
+class RunDeterminism : public ::testing::Test {
+ protected:
+  fs::path dir_ =
       fs::temp_directory_path() / ("crawlbench_determinism_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const fs::path suite = dir / "suite.yaml";
-  std::ofstream(suite) << "kind: suite\nname: determinism\nseed: 11\n"
-                       << "robot: " << CRAWLBENCH_SOURCE_DIR << "/assets/crawler/robot.yaml\n"
-                       << R"(controller: kanazawa2025
+  std::string suite_;
+
+  void SetUp() override {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    suite_ = (dir_ / "suite.yaml").string();
+    std::ofstream(suite_) << "kind: suite\nname: determinism\nseed: 11\n"
+                          << "robot: " << CRAWLBENCH_SOURCE_DIR << "/assets/crawler/robot.yaml\n"
+                          << R"(controller: kanazawa2025
 map_source: oracle
 command: {type: constant, v_mps: {uniform: [0.15, 0.25]}}
 success: {goal: {x_min_m: 0.5}, time_limit_s: 4}
@@ -56,23 +66,57 @@ scenarios:
     terrain: {type: step, height_m: 0.1, distance_m: 0.3, length_m: 1.0}
     trials: 1
 )";
-  const std::string s = suite.string();
-  ASSERT_EQ(run("run " + s + " -j 1 -q -o " + (dir / "j1").string()), 0);
-  ASSERT_EQ(run("run " + s + " -j 2 -q -o " + (dir / "j2").string()), 0);
-  ASSERT_EQ(run("run " + s + " -j 1 --shard 0/2 -q -o " + (dir / "s0").string()), 0);
-  ASSERT_EQ(run("run " + s + " -j 1 --shard 1/2 -q -o " + (dir / "s1").string()), 0);
-  ASSERT_EQ(run("merge " + (dir / "s0").string() + " " + (dir / "s1").string() + " -o " +
-                (dir / "merged").string()),
-            0);
-  const std::vector<nlohmann::json> j1 = records(dir / "j1");
-  ASSERT_EQ(j1.size(), 4u);
-  for (const nlohmann::json& r : j1) {
-    EXPECT_NE(r["outcome"], "error") << r.dump();
-    EXPECT_GT(r["metrics"]["steps"].get<int>(), 100) << "the physics ran";
   }
-  EXPECT_EQ(records(dir / "j2"), j1);
-  EXPECT_EQ(records(dir / "merged"), j1);
-  fs::remove_all(dir);
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs `crawlbench run SUITE -q <arguments> -o DIR/<name>`; returns the exit code.
+  int run(const std::string& arguments, const std::string& name) {
+    const testing::CommandRun r = testing::run_crawlbench("run " + suite_ + " -q " + arguments +
+                                                          " -o " + (dir_ / name).string());
+    if (r.exit_code != 0) ADD_FAILURE() << r.output;
+    return r.exit_code;
+  }
+
+  std::vector<nlohmann::json> reference() {
+    if (run("-j 1", "j1") != 0) return {};
+    std::vector<nlohmann::json> j1 = records(dir_ / "j1");
+    EXPECT_EQ(j1.size(), 4u);
+    for (const nlohmann::json& r : j1) {
+      EXPECT_NE(r["outcome"], "error") << r.dump();
+      EXPECT_GT(r["metrics"]["steps"].get<int>(), 100) << "the physics ran";
+    }
+    return j1;
+  }
+};
+
+TEST_F(RunDeterminism, ThreadsAndShardsGiveIdenticalRecords) {
+  const std::vector<nlohmann::json> j1 = reference();
+  ASSERT_EQ(j1.size(), 4u);
+  ASSERT_EQ(run("-j 2", "j2"), 0);
+  ASSERT_EQ(run("-j 1 --shard 0/2", "s0"), 0);
+  ASSERT_EQ(run("-j 1 --shard 1/2", "s1"), 0);
+  const testing::CommandRun merge =
+      testing::run_crawlbench("merge " + (dir_ / "s0").string() + " " + (dir_ / "s1").string() +
+                              " -o " + (dir_ / "merged").string());
+  ASSERT_EQ(merge.exit_code, 0) << merge.output;
+  EXPECT_EQ(records(dir_ / "j2"), j1);
+  EXPECT_EQ(records(dir_ / "merged"), j1);
 }
 
+#ifdef CRAWLBENCH_MPIRUN
+TEST_F(RunDeterminism, TwoMpiRanksGiveTheRecordsOfALocalRun) {
+  const std::vector<nlohmann::json> j1 = reference();
+  ASSERT_EQ(j1.size(), 4u);
+  // As root OpenMPI refuses to start unless told that this is meant.
+  const testing::CommandRun mpi = testing::run_command(
+      std::string(CRAWLBENCH_MPIRUN) + " --oversubscribe --allow-run-as-root -np 2 " +
+      CRAWLBENCH_BINARY + " run " + suite_ + " -q -j 1 --mpi -o " + (dir_ / "mpi").string());
+  ASSERT_EQ(mpi.exit_code, 0) << mpi.output;
+  EXPECT_EQ(records(dir_ / "mpi"), j1);
+  // Rank 1 ran some of them: its records came back through rank 0.
+  EXPECT_NE(read_text(dir_ / "mpi" / "mpi_queue.log").find("\n1 "), std::string::npos);
+}
+#endif
+
 }  // namespace
+}  // namespace crawlbench

@@ -5,6 +5,21 @@
 namespace crawlbench::core {
 namespace {
 
+TEST(Text, EscapeXmlForElementsAndAttributes) {
+  EXPECT_EQ(escape_xml("a<b>&\"c\" 'd'"), "a&lt;b&gt;&amp;&quot;c&quot; &apos;d&apos;");
+  // XML 1.0 has no control characters but tab and newlines: a stray one must not make
+  // junit.xml unreadable.
+  EXPECT_EQ(escape_xml(std::string("x\x01y\tz\n")), "xy\tz\n");
+}
+
+TEST(Text, UtcTimestampFollowsTheFormat) {
+  const std::string iso = utc_timestamp();
+  ASSERT_EQ(iso.size(), 20u) << iso;
+  EXPECT_EQ(iso[10], 'T');
+  EXPECT_EQ(iso.back(), 'Z');
+  EXPECT_EQ(utc_timestamp("%Y").size(), 4u);
+}
+
 TEST(Text, EditDistance) {
   EXPECT_EQ(edit_distance("kitten", "sitting"), 3);
   EXPECT_EQ(edit_distance("", "abc"), 3);

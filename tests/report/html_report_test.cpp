@@ -74,9 +74,5 @@ TEST(HtmlReport, WritesTablesAndSaysWhyPlotsAreMissing) {
   fs::remove_all(dir);
 }
 
-TEST(HtmlReport, EscapesMarkup) {
-  EXPECT_EQ(html_escape("a<b>&\"c\""), "a&lt;b&gt;&amp;&quot;c&quot;");
-}
-
 }  // namespace
 }  // namespace crawlbench::report
