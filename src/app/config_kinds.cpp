@@ -29,7 +29,8 @@ void check_suite_file(const std::filesystem::path& file) {
   const harness::SuiteSpec suite = harness::read_suite_file(file);
   for (const harness::TrialRef& ref : harness::expand_trials(suite, {})) {
     if (ref.index != 0) continue;
-    harness::check_trial_setup(harness::make_trial(suite, ref));
+    harness::check_trial_setup(harness::make_trial(suite, ref),
+                               std::filesystem::absolute(suite.file).parent_path());
   }
 }
 

@@ -397,10 +397,20 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
   return result_from_observer(observer, context.record_trajectory);
 }
 
-void check_trial_setup(const Trial& trial) {
+void check_trial_setup(const Trial& trial, const fs::path& suite_dir) {
   auto document = core::ConfigDocument::load_string(trial.resolved_yaml, "trial " + trial.id);
-  read_setup(document->root());
+  const TrialSetup setup = read_setup(document->root());
   document->finish();
+  if (!setup.controller ||
+      (!std::holds_alternative<control::PluginSpec>(setup.controller->params) &&
+       !std::holds_alternative<control::ExternalSpec>(setup.controller->params))) {
+    return;
+  }
+  try {
+    make_trial_controller(setup, suite_dir)->reset();
+  } catch (const std::exception& e) {
+    throw core::InputError("trial " + trial.id + ": controller: " + e.what());
+  }
 }
 
 RunnerFactory simulation_runner_factory() {

@@ -48,8 +48,11 @@ class SimulationRunner final : public TrialRunner {
 /// Reads every block of a resolved trial as the runner would (terrain, robot choice, physics,
 /// controller, command, map source, sensors) and reports problems to the trial document's
 /// diagnostics; throws core::ConfigError listing all of them. `crawlbench validate` uses it
-/// to check a suite's pass-through blocks before anything runs.
-void check_trial_setup(const Trial& trial);
+/// to check a suite's pass-through blocks before anything runs. A plugin controller is also
+/// loaded and an external one started and greeted (hello, reset with the trial's params), so a
+/// wrong path, API version, parameter or protocol is a core::InputError now, not an error in
+/// every trial; `suite_dir` resolves their paths as the runner does.
+void check_trial_setup(const Trial& trial, const std::filesystem::path& suite_dir);
 
 /// The factory `crawlbench run` hands the scheduler.
 RunnerFactory simulation_runner_factory();

@@ -158,3 +158,50 @@ TEST_F(CliTest, SuiteGivenAsBareFileNameFindsItsNamedTerrain) {
 }
 
 }  // namespace crawlbench
+
+namespace crawlbench {
+namespace {
+
+// `validate` on a suite starts its external controller and greets it (hello, reset with the
+// trial's params) as a run would: a controller that cannot start, refuses its params or is
+// not a controller at all is bad input before anything runs, not an error in every trial.
+class ValidateController : public CliTest {
+ protected:
+  std::string suite_with(const std::string& controller) {
+    return write("s.yaml", "kind: suite\nname: v\nrobot: " + std::string(CRAWLBENCH_SOURCE_DIR) +
+                               "/assets/crawler/robot.yaml\ncontroller: " + controller +
+                               "\nsuccess: {goal: {x_min_m: 2.0}, time_limit_s: 5}\n"
+                               "scenarios:\n  - {name: flat, terrain: {type: flat}, trials: 1}\n");
+  }
+  std::string example() const {
+    return std::string(CRAWLBENCH_SOURCE_DIR) + "/tests/examples/external/leveling_controller.py";
+  }
+};
+
+TEST_F(ValidateController, AWorkingExternalControllerIsValid) {
+  const CommandRun r = run(
+      "validate " + suite_with("{command: [python3, " + example() + "], params: {gain_per_s: 2}}"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST_F(ValidateController, AParameterTheControllerRefusesIsBadInput) {
+  const CommandRun r = run(
+      "validate " + suite_with("{command: [python3, " + example() + "], params: {gian_per_s: 2}}"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "gian_per_s")) << r.output;
+}
+
+TEST_F(ValidateController, AProgramThatIsNoControllerIsBadInput) {
+  const CommandRun r = run("validate " + suite_with("{command: [python3, -c, 'print(42)']}"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "trial flat#0: controller")) << r.output;
+}
+
+TEST_F(ValidateController, AMissingPluginIsBadInput) {
+  const CommandRun r = run("validate " + suite_with("{plugin: no_such_libmine.so}"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "no_such_libmine.so")) << r.output;
+}
+
+}  // namespace
+}  // namespace crawlbench
