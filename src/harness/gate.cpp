@@ -14,6 +14,7 @@
 #include "harness/history.hpp"
 #include "harness/junit.hpp"
 #include "harness/records.hpp"
+#include "harness/run.hpp"
 #include "harness/significance.hpp"
 
 namespace crawlbench::harness {
@@ -223,17 +224,6 @@ const GateScenario* GateRun::find(const std::string& name) const {
     if (s.name == name) return &s;
   }
   return nullptr;
-}
-
-StatisticsConfig statistics_of_context(const json& context) {
-  StatisticsConfig stats;
-  if (context.contains("statistics")) {
-    stats.confidence = context["statistics"].value("confidence", stats.confidence);
-    stats.reliability_confidence =
-        context["statistics"].value("reliability_confidence", stats.reliability_confidence);
-    stats.bins = context["statistics"].value("bins", stats.bins);
-  }
-  return stats;
 }
 
 GateRun gate_run_from_records(const json& context, const std::vector<json>& records) {

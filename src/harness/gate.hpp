@@ -49,9 +49,6 @@ struct GateRun {
   const GateScenario* find(const std::string& name) const;
 };
 
-/// The statistics block of a run.json (the suite's `statistics:`), defaults where absent.
-StatisticsConfig statistics_of_context(const nlohmann::json& context);
-
 /// From records (the lines of trials.jsonl) and run.json, summarised as `crawlbench run` does.
 GateRun gate_run_from_records(const nlohmann::json& context,
                               const std::vector<nlohmann::json>& records);

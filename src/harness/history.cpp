@@ -11,6 +11,7 @@
 #include "core/text.hpp"
 #include "harness/aggregate.hpp"
 #include "harness/records.hpp"
+#include "harness/run.hpp"
 
 namespace crawlbench::harness {
 

@@ -120,9 +120,7 @@ RecordMode record_mode_from_string(const std::string& text) {
   throw core::InputError("--record expects all, failures or none (got '" + text + "')");
 }
 
-std::string write_summaries(const fs::path& dir) {
-  const json context = read_json_file(dir / "run.json");
-  std::vector<std::string> order = context.value("scenario_order", std::vector<std::string>{});
+StatisticsConfig statistics_of_context(const json& context) {
   StatisticsConfig stats;
   if (context.contains("statistics")) {
     stats.confidence = context["statistics"].value("confidence", stats.confidence);
@@ -130,6 +128,13 @@ std::string write_summaries(const fs::path& dir) {
         context["statistics"].value("reliability_confidence", stats.reliability_confidence);
     stats.bins = context["statistics"].value("bins", stats.bins);
   }
+  return stats;
+}
+
+std::string write_summaries(const fs::path& dir) {
+  const json context = read_json_file(dir / "run.json");
+  std::vector<std::string> order = context.value("scenario_order", std::vector<std::string>{});
+  const StatisticsConfig stats = statistics_of_context(context);
   std::vector<json> records = read_records(dir / "trials.jsonl");
   sort_records(records, order);
   std::string lines;

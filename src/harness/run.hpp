@@ -57,6 +57,9 @@ struct RunReport {
   size_t trials_skipped = 0;  ///< already recorded (--resume)
 };
 
+/// The statistics block of a run.json (the suite's `statistics:`), defaults where absent.
+StatisticsConfig statistics_of_context(const nlohmann::json& context);
+
 /// Runs (or lists) a suite. Throws core::InputError for bad input (suite, options, an output
 /// folder that belongs to another suite). `cancel` is polled; set it to stop cleanly.
 RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std::ostream& out,

@@ -49,14 +49,9 @@ std::vector<std::string> split_csv(const std::string& line) {
   return fields;
 }
 
+// An older or partial results folder may lack run.json or summary.json: the report says less.
 json read_json_if_exists(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) return json::object();
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    throw core::FileError(file.string() + ": not valid JSON: " + e.what());
-  }
+  return fs::exists(file) ? harness::read_json_file(file) : json::object();
 }
 
 }  // namespace

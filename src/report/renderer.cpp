@@ -44,25 +44,6 @@ Rgb terrain_colour(const Vec3& p_W) {
           static_cast<uint8_t>(156 * shade)};
 }
 
-RTCRayHit make_ray(const Vec3& origin, const Vec3& dir, float tnear) {
-  RTCRayHit rh;
-  rh.ray.org_x = static_cast<float>(origin.x());
-  rh.ray.org_y = static_cast<float>(origin.y());
-  rh.ray.org_z = static_cast<float>(origin.z());
-  rh.ray.dir_x = static_cast<float>(dir.x());
-  rh.ray.dir_y = static_cast<float>(dir.y());
-  rh.ray.dir_z = static_cast<float>(dir.z());
-  rh.ray.tnear = tnear;
-  rh.ray.tfar = std::numeric_limits<float>::infinity();
-  rh.ray.time = 0.0f;
-  rh.ray.mask = std::numeric_limits<unsigned int>::max();
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  return rh;
-}
-
 }  // namespace
 
 Camera orbit_camera(const Vec3& target_W, double distance_m, double azimuth_rad,
@@ -172,6 +153,7 @@ RgbImage SceneRenderer::render(const Camera& camera, std::span<const core::Pose>
   constexpr double kFogStart_m = 12.0;
   constexpr double kFogEnd_m = 40.0;
   const RTCScene handle = scene_.handle();
+  constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
   RgbImage image(width, height, kSkyColour);
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
@@ -185,7 +167,7 @@ RgbImage SceneRenderer::render(const Camera& camera, std::span<const core::Pose>
             const double u = 2.0 * (px + (sx + 0.5) / ss) / width - 1.0;
             const double v = 1.0 - 2.0 * (py + (sy + 0.5) / ss) / height;
             const Vec3 dir = (forward + u * tan_h * right + v * tan_v * up).normalized();
-            RTCRayHit rh = make_ray(camera.eye_W, dir, 0.0f);
+            RTCRayHit rh = sensors::make_ray_hit(camera.eye_W, dir, 0.0f, kInfinity);
             rtcInitIntersectContext(&context);
             rtcIntersect1(handle, &context, &rh);
             Rgb base = kSkyColour;
@@ -215,7 +197,7 @@ RgbImage SceneRenderer::render(const Camera& camera, std::span<const core::Pose>
               if (n.dot(dir) > 0) n = -n;  // two-sided: face the viewer
               double lambert = std::max(0.0, n.dot(light));
               if (lambert > 0) {
-                RTCRayHit shadow = make_ray(p + 2e-3 * n, light, 1e-3f);
+                RTCRayHit shadow = sensors::make_ray_hit(p + 2e-3 * n, light, 1e-3f, kInfinity);
                 rtcInitIntersectContext(&context);
                 rtcOccluded1(handle, &context, &shadow.ray);
                 if (shadow.ray.tfar < 0) lambert = 0;  // occluded: Embree sets tfar to -inf

@@ -147,6 +147,26 @@ void RayScene::commit() {
   dirty_ = false;
 }
 
+RTCRayHit make_ray_hit(const core::Vec3& origin_W, const core::Vec3& dir_W, float tnear,
+                       float tfar) {
+  RTCRayHit rh;
+  rh.ray.org_x = static_cast<float>(origin_W.x());
+  rh.ray.org_y = static_cast<float>(origin_W.y());
+  rh.ray.org_z = static_cast<float>(origin_W.z());
+  rh.ray.dir_x = static_cast<float>(dir_W.x());
+  rh.ray.dir_y = static_cast<float>(dir_W.y());
+  rh.ray.dir_z = static_cast<float>(dir_W.z());
+  rh.ray.tnear = tnear;
+  rh.ray.tfar = tfar;
+  rh.ray.time = 0.0f;
+  rh.ray.mask = std::numeric_limits<unsigned int>::max();
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
 void RayScene::require_committed() const {
   if (dirty_) {
     throw std::logic_error("RayScene: traced with uncommitted changes; call commit() first");
@@ -159,21 +179,7 @@ std::optional<RayHit> RayScene::intersect(const core::Vec3& origin_W, const core
   const core::Vec3 d = dir_W.normalized();
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh;
-  rh.ray.org_x = static_cast<float>(origin_W.x());
-  rh.ray.org_y = static_cast<float>(origin_W.y());
-  rh.ray.org_z = static_cast<float>(origin_W.z());
-  rh.ray.dir_x = static_cast<float>(d.x());
-  rh.ray.dir_y = static_cast<float>(d.y());
-  rh.ray.dir_z = static_cast<float>(d.z());
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = static_cast<float>(max_distance_m);
-  rh.ray.time = 0.0f;
-  rh.ray.mask = std::numeric_limits<unsigned int>::max();
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = make_ray_hit(origin_W, d, 0.0f, static_cast<float>(max_distance_m));
   rtcIntersect1(top_, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   const Instance& instance = instances_[rh.hit.instID[0]];

@@ -24,6 +24,11 @@ namespace crawlbench::sensors {
 
 /// A triangle mesh in a body's own frame (a robot link L, a debris piece P): plain data, so
 /// this layer does not depend on the simulation layer that produces it.
+/// One Embree ray from origin_W along dir_W (not normalised here) over [tnear, tfar], every
+/// field set and no hit yet: what rtcIntersect1 / rtcOccluded1 expect.
+RTCRayHit make_ray_hit(const core::Vec3& origin_W, const core::Vec3& dir_W, float tnear,
+                       float tfar);
+
 struct RayMesh {
   std::vector<core::Vec3> vertices;                ///< (n_vertices), metres, body frame
   std::vector<std::array<uint32_t, 3>> triangles;  ///< (n_triangles), indices into vertices

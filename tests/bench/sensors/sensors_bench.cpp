@@ -80,21 +80,7 @@ void BM_BareRtcIntersect1(benchmark::State& state) {
   size_t hits = 0;
   for (auto _ : state) {
     for (const Vec3& d : rays.dirs_W) {
-      RTCRayHit rh;
-      rh.ray.org_x = static_cast<float>(rays.origin.x());
-      rh.ray.org_y = static_cast<float>(rays.origin.y());
-      rh.ray.org_z = static_cast<float>(rays.origin.z());
-      rh.ray.dir_x = static_cast<float>(d.x());
-      rh.ray.dir_y = static_cast<float>(d.y());
-      rh.ray.dir_z = static_cast<float>(d.z());
-      rh.ray.tnear = 0.0f;
-      rh.ray.tfar = rays.max_range;
-      rh.ray.time = 0.0f;
-      rh.ray.mask = std::numeric_limits<unsigned int>::max();
-      rh.ray.id = 0;
-      rh.ray.flags = 0;
-      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      RTCRayHit rh = make_ray_hit(rays.origin, d, 0.0f, rays.max_range);
       rtcIntersect1(scene, &context, &rh);
       hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
     }
