@@ -29,6 +29,7 @@ grid_map:                  # Table 1 "GridMap"
   reference_ky: 25         # k_refy, cells, odd >= 1
   reference_sigma_cells: 5.0  # σ_ref, cells, > 0
   traverse_threshold_m: 0.05  # d_th_trav, m, >= 0
+  edges_need_observed_window: true  # deviation: no h_d_gau edge where h_gau1's window has unseen cells
 
 pose_control:              # Table 1 "Controller" and Section 5
   k_z_pitch: 0.25          # k_zθ, >= 0

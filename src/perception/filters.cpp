@@ -116,6 +116,11 @@ LayerData gaussian_filter(const LayerData& h, int k_x, int k_y, double sigma_cel
   return (denominator > 0.0).select(numerator / denominator, kNoData);
 }
 
+LayerData fully_observed(const LayerData& h, int k_x, int k_y) {
+  const LayerData unobserved = (!h.isFinite()).cast<double>();
+  return (max_filter(unobserved, k_x, k_y) == 0.0).cast<double>();
+}
+
 LayerData difference(const LayerData& a, const LayerData& b) {
   return (a.isFinite() && b.isFinite()).select(a - b, kNoData);
 }

@@ -8,6 +8,8 @@
 /// height 0. A cell whose whole window has no data gets no data. The median and the Gaussians
 /// therefore also fill small holes from their neighbours (a normalised convolution for the
 /// Gaussians) — a choice the paper, which assumes no occlusion, does not need to make.
+/// terrain_map.cpp also keeps the edge test (Eqs. 3-4) away from unobserved cells
+/// (fully_observed, GridMapParams::edges_need_observed_window).
 
 #include "perception/grid_map.hpp"
 
@@ -23,6 +25,10 @@ LayerData median_filter(const LayerData& h, int k);
 /// actually used fixes that and handles borders and holes in one step. Computed separably
 /// (numerator and denominator are both separable convolutions), which is exact.
 LayerData gaussian_filter(const LayerData& h, int k_x, int k_y, double sigma_cells);
+
+/// 1 where every map cell of the k_x × k_y window round a cell holds data, else 0 (cells
+/// outside the map do not count: the map's border is not unobserved terrain).
+LayerData fully_observed(const LayerData& h, int k_x, int k_y);
 
 /// a − b (NaN where either has no data). h_d_gau of §4.2.2.
 LayerData difference(const LayerData& a, const LayerData& b);

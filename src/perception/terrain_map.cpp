@@ -39,6 +39,7 @@ GridMapParams read_grid_map_params(const ConfigNode& node) {
   node.read("reference_ky", g.reference_ky, Range::at_least(1));
   node.read("reference_sigma_cells", g.reference_sigma_cells, Range::positive());
   node.read("traverse_threshold_m", g.traverse_threshold_m, Range::non_negative());
+  node.read("edges_need_observed_window", g.edges_need_observed_window);
   check_odd(node, "median_kernel", g.median_kernel);
   check_odd(node, "gauss_k2", g.gauss_k2);
   check_odd(node, "dilation_kx", g.dilation_kx);
@@ -71,6 +72,15 @@ void compute_reference_layers(GridMap& map, const GridMapParams& p) {
       gaussian_filter(elev, 2 * p.gauss_k2 + 1, 2 * p.gauss_k2 + 1, p.gauss_sigma1_cells);
   map.layer(Layer::kGauss2) = gaussian_filter(elev, p.gauss_k2, p.gauss_k2, p.gauss_sigma2_cells);
   map.layer(Layer::kGaussDiff) = difference(map.layer(Layer::kGauss2), map.layer(Layer::kGauss1));
+  if (p.edges_need_observed_window) {
+    // Near unobserved cells the two normalised windows average different stretches of the
+    // terrain (the larger one more of what lies behind), so on a slope their difference reads
+    // as an edge where only the data ends: on the stairs the sensor, below the landing, sees
+    // 0.1-0.2 m of it, and the edge mask spread the landing's height over the robot's centre.
+    const int k1 = 2 * p.gauss_k2 + 1;
+    LayerData& diff = map.layer(Layer::kGaussDiff);
+    diff = (fully_observed(elev, k1, k1) > 0.5).select(diff, kNoData);
+  }
   // Eq. 4.
   map.layer(Layer::kEdgeMask) = threshold_mask(map.layer(Layer::kGaussDiff), p.mask_threshold_m);
   // Eq. 5, with −∞ outside the mask.

@@ -27,6 +27,10 @@ struct GridMapParams {
   int reference_ky = 25;               ///< k_refy of Eq. 8, cells, odd, >= 1
   double reference_sigma_cells = 5.0;  ///< σ_ref of Eq. 8, cells, > 0
   double traverse_threshold_m = 0.05;  ///< d_th_trav of Eq. 10, m, >= 0
+  /// Deviation (the paper assumes every cell is observed): h_d_gau (Eq. 3) only where every
+  /// map cell of h_gau1's (2·k_2+1)² window holds data, else no data (so no edge, Eq. 4).
+  /// false: the difference of the two normalised windows wherever both have data.
+  bool edges_need_observed_window = true;
 };
 
 /// Reads a `grid_map:` block (every key optional; defaults are Table 1).

@@ -198,15 +198,13 @@ TEST(PaperExperimentsLidar, Step040ClimbedWithTraversingOnAscentAndDescent) {
   expect_step_climbed(lidar("step_040"), 0.40);
   expect_step_traversing(lidar("step_040"));
 }
-// Known failures, kept with their expectations unchanged (issue 6 open): with the mast and the
-// 10 s horizon the stairs get stuck at seed 1 and in 19 of 20 trials of
-// paper_robustness_lidar.yaml (1/20 climbed; before, at the URDF mount with 2 s: 3/20): the
-// robot reaches x = 1.35-1.36 m at 45-48 deg pitch, the belts slip, and it slides back to
-// x = 1.26-1.28 m. The front flipper tips stop against the top riser: from the flight the
-// sensor is below the landing, sees only its edge, and Algorithm 1 sets the front flippers
-// about 10 deg lower than on the oracle map (-5 instead of +5 deg). See src/sensors/README.md.
-TEST(PaperExperimentsLidar, DISABLED_StairsClimbed) { expect_stairs_climbed(lidar("stairs")); }
-TEST(PaperExperimentsLidar, DISABLED_StairsDrivingPitchNear45Deg) {
+// The stairs: from the flight the sensor is below the landing and sees only its first
+// 0.1-0.2 m. Before perception's edges_need_observed_window (on by default), the edge mask
+// fired where the seen landing ended, spread the landing's height over the robot's centre,
+// the body target rose 2-7 cm above the nosings, the flippers lifted the tracks off them and
+// the front flipper tips stopped against the top riser: stuck at x = 1.34 m in 19 of 20 trials.
+TEST(PaperExperimentsLidar, StairsClimbed) { expect_stairs_climbed(lidar("stairs")); }
+TEST(PaperExperimentsLidar, StairsDrivingPitchNear45Deg) {
   expect_stairs_driving_pitch(lidar("stairs"));
 }
 TEST(PaperExperimentsLidar, ObliqueStepClimbed) { expect_oblique_climbed(lidar("oblique")); }

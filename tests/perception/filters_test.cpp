@@ -122,6 +122,25 @@ TEST(MaxFilter, TwoDimensionalWindowClippedAtBorder) {
   EXPECT_EQ(m(3, 1), 0.0);  // a hole takes its neighbours' max
 }
 
+TEST(FullyObserved, ZeroWithinHalfAWindowOfAnUnobservedCellAndNotAtTheBorder) {
+  LayerData h = LayerData::Constant(6, 5, 0.3);
+  h(1, 1) = kNoData;
+  const LayerData f = fully_observed(h, 3, 3);
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 5; ++j) {
+      const bool near = std::abs(i - 1) <= 1 && std::abs(j - 1) <= 1;
+      EXPECT_EQ(f(i, j), near ? 0.0 : 1.0) << i << "," << j;
+    }
+  }
+  // A 5 x 1 window reaches two cells along x only.
+  const LayerData g = fully_observed(h, 5, 1);
+  EXPECT_EQ(g(3, 1), 0.0);
+  EXPECT_EQ(g(4, 1), 1.0);
+  EXPECT_EQ(g(0, 2), 1.0);
+  // Everything observed: 1 everywhere, the border included.
+  EXPECT_EQ(fully_observed(LayerData::Zero(4, 4), 5, 5).minCoeff(), 1.0);
+}
+
 TEST(MaxOf, TakesWhicheverHasData) {
   const LayerData a = grid(1, 4, {1.0, -kInf, kNoData, kNoData});
   const LayerData b = grid(1, 4, {2.0, 0.5, 0.7, kNoData});

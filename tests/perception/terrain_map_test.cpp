@@ -24,6 +24,9 @@ TEST(GridMapParams, ReaderRejectsEvenKernelsAndChecksRanges) {
   EXPECT_THROW(read("median_kernel: 4\n"), core::ConfigError);
   EXPECT_THROW(read("resolution_m: 0\n"), core::ConfigError);
   EXPECT_THROW(read("voxel_size_m: -0.1\n"), core::ConfigError);
+  EXPECT_TRUE(read("median_kernel: 3\n").edges_need_observed_window);
+  EXPECT_FALSE(read("edges_need_observed_window: false\n").edges_need_observed_window);
+  EXPECT_THROW(read("edges_need_observed_window: 3\n"), core::ConfigError);
 }
 
 // The robot (pulley axes at z = r_p) on flat ground 0.5 m before a 0.2 m step.
@@ -72,6 +75,38 @@ TEST(BuildMap, StepLayersBehaveAsInFigure5) {
   EXPECT_GT(r_near, 0.05);
   EXPECT_EQ(*map.at(Layer::kTraversalMask, 0.2, 0.0), 1.0);
   EXPECT_EQ(*map.at(Layer::kTraversalMask, -0.7, 0.0), 0.0);
+}
+
+// A 45 deg slope seen only up to x = 0.4 m (as the flight of a stair seen from below its
+// landing): a uniform slope has no edge, and neither has the end of what was seen.
+TEST(BuildMap, TheEndOfTheDataIsNotAnEdge) {
+  const auto slope = [](double x, double) { return x; };
+  const core::Pose X_WR = core::make_pose(Vec3(0, 0, 0.082), 0, 0, 0);
+  core::PointCloud seen;
+  for (const Vec3& p : test::height_field_cloud(slope, X_WR).points_R) {
+    if (p.x() < 0.4) seen.points_R.push_back(p);
+  }
+  GridMapParams params;
+  const GridMap map = build_map(seen, 0, 0, Vec3::Zero(), DilationShape{}, params);
+  ASSERT_FALSE(map.at(Layer::kElevation, 0.6, 0.0).has_value());  // unobserved
+  // Far from the unobserved cells the slope reads as no edge at all.
+  EXPECT_EQ(*map.at(Layer::kEdgeMask, -0.1, 0.0), 0.0);
+  EXPECT_NEAR(*map.at(Layer::kGaussDiff, -0.1, 0.0), 0.0, 0.01);
+  // Eq. 1's cylinders give data up to the cell [0.46, 0.50]; within h_gau1's window (7 cells)
+  // of the first unobserved one: no h_d_gau, no edge.
+  ASSERT_TRUE(map.at(Layer::kElevation, 0.48, 0.0).has_value());
+  ASSERT_FALSE(map.at(Layer::kElevation, 0.52, 0.0).has_value());
+  EXPECT_TRUE(map.at(Layer::kGaussDiff, 0.20, 0.0).has_value());
+  for (double x = 0.24; x < 0.49; x += 0.04) {
+    EXPECT_FALSE(map.at(Layer::kGaussDiff, x, 0.0).has_value()) << x;
+    EXPECT_EQ(*map.at(Layer::kEdgeMask, x, 0.0), 0.0) << x;
+  }
+  // The paper's normalised windows alone (the larger one averaging more of the lower slope)
+  // read an edge there.
+  params.edges_need_observed_window = false;
+  const GridMap plain = build_map(seen, 0, 0, Vec3::Zero(), DilationShape{}, params);
+  EXPECT_GT(*plain.at(Layer::kGaussDiff, 0.36, 0.0), params.mask_threshold_m);
+  EXPECT_EQ(*plain.at(Layer::kEdgeMask, 0.36, 0.0), 1.0);
 }
 
 TEST(BuildMap, OriginOffsetMakesHeightsRelativeToThePulleyAxes) {
