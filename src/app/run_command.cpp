@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "harness/history.hpp"
+#include "harness/map_dump.hpp"
 #include "harness/run.hpp"
 #include "harness/simulation_runner.hpp"
 #ifdef CRAWLBENCH_HAVE_MPI
@@ -80,6 +81,11 @@ void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactor
   command->add_flag("--mpi", *mpi,
                     "One run over the ranks of an MPI job (mpirun -np N crawlbench run ... --mpi): "
                     "rank 0 hands out trials and writes the outputs, every rank runs -j workers");
+  auto dump_maps = std::make_shared<std::string>();
+  command->add_option("--dump-maps", *dump_maps,
+                      "At these simulated times (s, comma-separated, e.g. 6,9.5) write each "
+                      "trial's controller map (every layer, CSV + PNG) and what it decided "
+                      "(tick.json) into <output>/maps/<trial>/t<time>/; best with --trial");
   auto db = std::make_shared<std::string>();
   command->add_option("--db", *db,
                       "Append the finished run (metadata, per-scenario summary, trials) to "
@@ -97,26 +103,49 @@ void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactor
     for (const auto& d : *terrain_dirs) o.terrain_dirs.emplace_back(d);
     if (*quiet) o.progress = harness::ProgressMode::kQuiet;
     o.command_line = "crawlbench run " + *suite;
+    harness::RunnerFactory run_factory = factory;
+    std::shared_ptr<harness::MapDumper> dumper;
+    if (!dump_maps->empty()) {
+      if (*mpi) {
+        throw core::InputError(
+            "--dump-maps runs in one process, not under --mpi: re-run the trials of interest "
+            "with --trial or --filter");
+      }
+      const std::vector<double> times = harness::parse_dump_times(*dump_maps);
+      if (o.output_dir.empty() && !o.list) {
+        harness::SuiteReadOptions read_options;
+        read_options.terrain_dirs = o.terrain_dirs;
+        o.output_dir =
+            harness::default_output_dir(harness::read_suite_file(o.suite_file, read_options).name);
+      }
+      dumper = std::make_shared<harness::MapDumper>(o.output_dir, times);
+      // The dump needs the physics runner's ticks, whatever runner the command was given.
+      run_factory = harness::simulation_runner_factory(harness::map_dump_observer(dumper));
+    }
     g_interrupted.store(false);
     auto previous = std::signal(SIGINT, on_sigint);
     harness::RunReport report;
     try {
       if (*mpi) {
 #ifdef CRAWLBENCH_HAVE_MPI
-        report = harness::run_suite_mpi(o, factory, std::cout, std::cerr, &g_interrupted);
+        report = harness::run_suite_mpi(o, run_factory, std::cout, std::cerr, &g_interrupted);
 #else
         throw core::InputError(
             "--mpi: this crawlbench was built without MPI (configure with "
             "MPI installed and -DCRAWLBENCH_WITH_MPI=ON)");
 #endif
       } else {
-        report = harness::run_suite(o, factory, std::cout, std::cerr, &g_interrupted);
+        report = harness::run_suite(o, run_factory, std::cout, std::cerr, &g_interrupted);
       }
     } catch (...) {
       std::signal(SIGINT, previous);
       throw;
     }
     std::signal(SIGINT, previous);
+    if (dumper && !o.list) {
+      std::cerr << "maps: " << dumper->written() << " dumps in " << dumper->directory().string()
+                << "/\n";
+    }
     // Under --mpi only rank 0 has an output folder: the other ranks' reports leave it empty.
     if (!db->empty() && !o.list && report.exit_code == 0 && !report.output_dir.empty()) {
       harness::History history(*db);

@@ -7,7 +7,7 @@ crawlbench_library(harness
 # The physics trial: where every layer meets. Separate from the harness mechanics so that
 # those build and test without Bullet or Embree.
 crawlbench_library(simulation_runner
-  SOURCES simulation_runner.cpp
+  SOURCES simulation_runner.cpp map_dump.cpp
   DEPS crawlbench::harness crawlbench::sim crawlbench::sensors crawlbench::control
        crawlbench::terrain crawlbench::robot)
 target_compile_definitions(crawlbench_simulation_runner PRIVATE

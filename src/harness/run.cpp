@@ -155,6 +155,10 @@ std::string write_summaries(const fs::path& dir) {
   return summary_markdown(summary);
 }
 
+fs::path default_output_dir(const std::string& suite_name) {
+  return fs::path("results") / (suite_name + "-" + core::utc_timestamp("%Y%m%dT%H%M%SZ"));
+}
+
 RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std::ostream& out,
                     std::ostream& err, const std::atomic<bool>* cancel) {
   SuiteReadOptions read_options;
@@ -170,9 +174,7 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
   // Built before any file is written, so a suite the runner refuses leaves no half-made folder.
   std::unique_ptr<TrialRunner> runner = factory(suite);
   const fs::path dir =
-      options.output_dir.empty()
-          ? fs::path("results") / (suite.name + "-" + core::utc_timestamp("%Y%m%dT%H%M%SZ"))
-          : options.output_dir;
+      options.output_dir.empty() ? default_output_dir(suite.name) : options.output_dir;
   report.output_dir = dir;
   const int jobs = options.jobs > 0 ? options.jobs : default_jobs();
   const fs::path records_file = dir / "trials.jsonl";

@@ -57,6 +57,9 @@ struct RunReport {
   size_t trials_skipped = 0;  ///< already recorded (--resume)
 };
 
+/// results/<suite>-<UTC timestamp>/: where a run writes when no output folder is given.
+std::filesystem::path default_output_dir(const std::string& suite_name);
+
 /// The statistics block of a run.json (the suite's `statistics:`), defaults where absent.
 StatisticsConfig statistics_of_context(const nlohmann::json& context);
 

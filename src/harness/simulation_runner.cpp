@@ -4,6 +4,7 @@
 #include <limits>
 #include <optional>
 
+#include "control/api_adapter.hpp"
 #include "control/command_source.hpp"
 #include "control/controller_factory.hpp"
 #include "core/error.hpp"
@@ -212,8 +213,10 @@ fs::path resolve_data_path(const fs::path& path, const fs::path& suite_dir) {
                         std::to_string(tried.size()) + " places)");
 }
 
-SimulationRunner::SimulationRunner(fs::path suite_dir)
-    : suite_dir_(std::move(suite_dir)), device_(sensors::make_embree_device()) {}
+SimulationRunner::SimulationRunner(fs::path suite_dir, TickObserver on_tick)
+    : suite_dir_(std::move(suite_dir)),
+      on_tick_(std::move(on_tick)),
+      device_(sensors::make_embree_device()) {}
 
 SimulationRunner::~SimulationRunner() = default;
 
@@ -361,6 +364,11 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
         observer.fail(e.what());
         break;
       }
+      if (on_tick_) {
+        const auto* builtin = dynamic_cast<const control::BuiltinController*>(controller.get());
+        on_tick_(TickView{trial, t, X_WR, input, output,
+                          builtin ? &builtin->last_output() : nullptr, sample});
+      }
       for (int f = 0; f < 4; ++f) joint_targets[f] = output.joint_targets_rad[f];
       world.set_flipper_targets(joint_targets);
       world.set_velocity_command(output.has_belt_speed ? output.belt_speed_mps : velocity.v_mps,
@@ -413,9 +421,9 @@ void check_trial_setup(const Trial& trial, const fs::path& suite_dir) {
   }
 }
 
-RunnerFactory simulation_runner_factory() {
-  return [](const SuiteSpec& suite) -> std::unique_ptr<TrialRunner> {
-    return std::make_unique<SimulationRunner>(fs::absolute(suite.file).parent_path());
+RunnerFactory simulation_runner_factory(TickObserver on_tick) {
+  return [on_tick](const SuiteSpec& suite) -> std::unique_ptr<TrialRunner> {
+    return std::make_unique<SimulationRunner>(fs::absolute(suite.file).parent_path(), on_tick);
   };
 }
 

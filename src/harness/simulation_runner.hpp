@@ -4,11 +4,15 @@
 /// `crawlbench run` command uses; it is the only place where every layer meets.
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
 
+#include "control/controller.hpp"
+#include "core/frames.hpp"
+#include "crawlbench/controller.hpp"
 #include "harness/trial.hpp"
 #include "robot/robot_model.hpp"
 #include "sensors/embree_device.hpp"
@@ -27,10 +31,28 @@ struct RobotChoice {
 std::filesystem::path resolve_data_path(const std::filesystem::path& path,
                                         const std::filesystem::path& suite_dir);
 
+/// What the runner shows of one control tick to a TickObserver; valid during the call only.
+struct TickView {
+  const Trial& trial;
+  double time_s = 0.0;
+  core::Pose X_WR;                ///< the simulation's true pose at the tick
+  const api::TickInput& input;    ///< what the controller was given
+  const api::TickOutput& output;  ///< what it answered
+  /// A built-in controller's full output (map layers, flipper searches, pose target); null
+  /// for plugins and external controllers, whose internals the harness cannot see.
+  const control::ControlOutput* builtin = nullptr;
+  /// The last physics step before the tick (contacts included); time 0 and no contacts at the
+  /// first tick.
+  const StepSample& last_step;
+};
+/// Called after every control tick on the trial's worker thread, concurrently from several
+/// workers (debugging: map dumps, diagnosis). Must be thread-safe.
+using TickObserver = std::function<void(const TickView&)>;
+
 class SimulationRunner final : public TrialRunner {
  public:
   /// `suite_dir` resolves relative paths in the trials' blocks (robot files, meshes).
-  explicit SimulationRunner(std::filesystem::path suite_dir);
+  explicit SimulationRunner(std::filesystem::path suite_dir, TickObserver on_tick = {});
   ~SimulationRunner() override;
 
   TrialResult run(const Trial& trial, const TrialContext& context) const override;
@@ -40,6 +62,7 @@ class SimulationRunner final : public TrialRunner {
   std::shared_ptr<const robot::RobotModel> robot_model(const std::filesystem::path& file) const;
 
   std::filesystem::path suite_dir_;
+  TickObserver on_tick_;
   std::shared_ptr<const sensors::EmbreeDevice> device_;  // one per process (DESIGN.md)
   mutable std::mutex mutex_;                             // guards models_
   mutable std::map<std::filesystem::path, std::shared_ptr<const robot::RobotModel>> models_;
@@ -54,7 +77,7 @@ class SimulationRunner final : public TrialRunner {
 /// every trial; `suite_dir` resolves their paths as the runner does.
 void check_trial_setup(const Trial& trial, const std::filesystem::path& suite_dir);
 
-/// The factory `crawlbench run` hands the scheduler.
-RunnerFactory simulation_runner_factory();
+/// The factory `crawlbench run` hands the scheduler; `on_tick` goes to every runner it makes.
+RunnerFactory simulation_runner_factory(TickObserver on_tick = {});
 
 }  // namespace crawlbench::harness

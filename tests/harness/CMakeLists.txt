@@ -19,6 +19,10 @@ crawlbench_test(harness_batch_test LABEL integration
 crawlbench_test(paper_experiments_test LABEL integration
   SOURCES paper_experiments_test.cpp DEPS crawlbench::simulation_runner)
 
+# run --dump-maps: a real trial's map and decisions at chosen times (about 4 s of CPU).
+crawlbench_test(map_dump_test LABEL integration
+  SOURCES map_dump_test.cpp DEPS crawlbench::simulation_runner nlohmann_json::nlohmann_json)
+
 # run/merge with the synthetic runner as a program of its own, for tests that start processes.
 add_executable(synthetic_crawlbench synthetic_crawlbench.cpp)
 target_link_libraries(synthetic_crawlbench PRIVATE crawlbench_harness_testing
