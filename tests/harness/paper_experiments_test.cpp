@@ -220,11 +220,11 @@ TEST(PaperExperimentsLidar, ObliqueStepClimbed) { expect_oblique_climbed(lidar("
 // Known failure, kept with its expectation (issue 6 open): with the LiDAR map RF rises first
 // (1.2-1.5 s) but LF stays below 10 deg on the ascent (-13 to -3 deg; at seed 1 it first passes
 // 10 deg at 20 s, coming down the far side; RF then LF on the ascent in 1 of 20 perturbed
-// trials of paper_robustness_lidar.yaml, oracle 17 of 20): the body rides
-// ~2 cm higher than on the oracle map (range noise under Eq. 1's max envelope raises h_med), so
-// the left front pivot clears the edge with the flipper flat. Without range noise LF peaks at
-// ~10 deg on the ascent (oracle 13-17 deg); a 0 voxel accumulation (per-voxel centroids over
-// every point in the map builder) did not change it.
+// trials of paper_robustness_lidar.yaml, oracle 17 of 20): the map reads ~2 cm high (range
+// noise under Eq. 1's max envelope), the body meets the edge pitched up (-12 deg) rather than
+// rolled (oracle -18 deg roll), and LF lies flat on the top. Without range noise 17 of 20
+// perturbed trials rise RF then LF on the ascent, as with the oracle (seed 1: LF peaks just
+// under 10 deg); a 0 voxel accumulation (per-voxel centroids over every point) did not help.
 TEST(PaperExperimentsLidar, DISABLED_ObliqueStepRightFrontFirst) {
   expect_right_front_first(lidar("oblique"));
 }
