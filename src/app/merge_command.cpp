@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "harness/history.hpp"
 #include "harness/run.hpp"
 
 namespace crawlbench::app {
@@ -16,10 +17,19 @@ void add_merge_command(CLI::App& app, CommandResult& result) {
   auto output = std::make_shared<std::string>();
   command->add_option("dirs", *inputs, "Results folders of the shards")->required();
   command->add_option("-o,--output", *output, "The merged results folder")->required();
+  auto db = std::make_shared<std::string>();
+  command->add_option("--db", *db,
+                      "Append the merged run to this SQLite history (created if needed), as "
+                      "run --db does for a run in one piece");
   command->callback([=, &result]() {
     std::vector<std::filesystem::path> dirs(inputs->begin(), inputs->end());
     const size_t n = harness::merge_results(dirs, *output, std::cout, std::cerr);
     std::cerr << "merged " << n << " trials into " << *output << "\n";
+    if (!db->empty()) {
+      harness::History history(*db);
+      const int64_t run_id = history.append_run(*output);
+      std::cerr << "history: run " << run_id << " in " << *db << "\n";
+    }
     result.exit_code = core::ExitCode::kOk;
   });
 }

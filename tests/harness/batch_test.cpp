@@ -14,6 +14,7 @@
 
 #include "app/merge_command.hpp"
 #include "app/run_command.hpp"
+#include "common/command_run.hpp"
 #include "harness/records.hpp"
 #include "harness/run.hpp"
 #include "harness/scheduler.hpp"
@@ -164,6 +165,15 @@ TEST_F(Batch, RunAndMergeCommandsParseTheirOptions) {
       cli({"merge", (dir_ / "a").string(), (dir_ / "b").string(), "-o", (dir_ / "m").string()}),
       core::ExitCode::kOk);
   EXPECT_EQ(read_records(dir_ / "m" / "trials.jsonl").size(), 8u);  // 3 grid points x 2 + 2
+  // --db appends the merged run (all 8 trials) to the history, as run --db would.
+  const fs::path db = dir_ / "history.sqlite";
+  EXPECT_EQ(cli({"merge", (dir_ / "a").string(), (dir_ / "b").string(), "-o",
+                 (dir_ / "m2").string(), "--db", db.string()}),
+            core::ExitCode::kOk);
+  const auto rows = crawlbench::testing::run_command(
+      "sqlite3 " + db.string() +
+      " \"SELECT count(*), max(trials) FROM runs; SELECT count(*) FROM trials;\"");
+  EXPECT_EQ(rows.output, "1|8\n8\n");
   EXPECT_THROW(cli({"run", s, "--shard", "2/2"}), core::InputError);
   EXPECT_THROW(cli({"run", (dir_ / "missing.yaml").string(), "--list"}), core::ConfigError);
 }
