@@ -80,8 +80,8 @@ json array4(const double* values) {
 void MapDumper::write(const TickView& view, double requested_s) const {
   char stem[32];
   std::snprintf(stem, sizeof stem, "t%.2f", requested_s);
-  std::string trial_dir = trajectory_file_name(view.trial.id);
-  trial_dir = trial_dir.substr(0, trial_dir.size() - 4);  // without ".csv"
+  // The trajectory file's name without ".csv": the same shell-safe spelling of the trial id.
+  const fs::path trial_dir = fs::path(trajectory_file_name(view.trial.id)).stem();
   const fs::path dir = output_dir_ / "maps" / trial_dir / stem;
   fs::create_directories(dir);
 

@@ -306,6 +306,9 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
     return result_from_observer(observer, context.record_trajectory);
   }
 
+  // What a TickObserver may see of the controller's internals: only a built-in's.
+  const auto* builtin =
+      on_tick_ ? dynamic_cast<const control::BuiltinController*>(controller.get()) : nullptr;
   const int steps_per_tick =
       std::max(1, static_cast<int>(std::lround(1.0 / setup.control_rate_hz / world.dt_s())));
   std::vector<core::Pose> X_WL;  // link poses, reused every tick and step
@@ -365,7 +368,6 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
         break;
       }
       if (on_tick_) {
-        const auto* builtin = dynamic_cast<const control::BuiltinController*>(controller.get());
         on_tick_(TickView{trial, t, X_WR, input, output,
                           builtin ? &builtin->last_output() : nullptr, sample});
       }

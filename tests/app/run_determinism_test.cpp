@@ -13,9 +13,12 @@
 #include <vector>
 
 #include "common/command_run.hpp"
+#include "common/files.hpp"
 
 namespace crawlbench {
 namespace {
+
+using crawlbench::testing::read_text;
 
 namespace fs = std::filesystem;
 
@@ -30,13 +33,6 @@ std::vector<nlohmann::json> records(const fs::path& dir) {
     out.push_back(record);
   }
   return out;
-}
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // Four short real trials (flat and a 0.10 m step, drawn speeds and yaws) and their records

@@ -13,12 +13,15 @@
 #include <string>
 
 #include "common/command_run.hpp"
+#include "common/files.hpp"
 #include "core/error.hpp"
 #include "harness/suite.hpp"
 #include "perception/grid_map.hpp"
 
 namespace crawlbench::harness {
 namespace {
+
+using crawlbench::testing::read_text;
 
 namespace fs = std::filesystem;
 using crawlbench::testing::run_crawlbench;
@@ -27,13 +30,6 @@ fs::path fresh_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("crawlbench_map_dump_" + name);
   fs::remove_all(dir);
   return dir;
-}
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 TEST(ParseDumpTimes, ListsOfNonNegativeSeconds) {

@@ -22,10 +22,13 @@
 #include <thread>
 #include <vector>
 
+#include "common/files.hpp"
 #include "harness/records.hpp"
 
 namespace crawlbench::harness {
 namespace {
+
+using crawlbench::testing::read_text;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -48,13 +51,6 @@ scenarios:
     terrain: {type: synthetic, height_m: {uniform: [0.1, 0.4]}}
     trials: 12
 )";
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // The launcher line: as root, OpenMPI needs to be told that this is meant.
 std::string mpirun(int ranks) {

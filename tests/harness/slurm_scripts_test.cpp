@@ -21,10 +21,13 @@
 #include <thread>
 #include <vector>
 
+#include "common/files.hpp"
 #include "harness/records.hpp"
 
 namespace crawlbench::harness {
 namespace {
+
+using crawlbench::testing::read_text;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -49,13 +52,6 @@ scenarios:
 constexpr size_t kTrials = 17;
 
 const std::string kScripts = std::string(CRAWLBENCH_SOURCE_DIR) + "/scripts/slurm/";
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 int shell(const std::string& command) {
   const int status = std::system(command.c_str());

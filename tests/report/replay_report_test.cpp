@@ -13,12 +13,15 @@
 #include <set>
 #include <sstream>
 
+#include "common/files.hpp"
 #include "report/image.hpp"
 #include "report/recorded_trial.hpp"
 #include "report/renderer.hpp"
 
 namespace crawlbench::report {
 namespace {
+
+using crawlbench::testing::read_text;
 
 namespace fs = std::filesystem;
 
@@ -33,13 +36,6 @@ bool in_ci() {
 int sh(const std::string& command) {
   const int rc = std::system(command.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // One results folder for every test of this file, made once.
