@@ -67,9 +67,11 @@ bool traversing_between(const TrialResult& r, double x_min, double x_max) {
   });
 }
 
-/// The first time a flipper's measured angle exceeds `angle` (tip up), if ever.
-std::optional<double> first_rise(const TrialResult& r, int flipper, double angle) {
+/// The first time a flipper's measured angle exceeds `angle` (tip up) before the robot's
+/// origin first passes x = `x_end`, if ever.
+std::optional<double> first_rise(const TrialResult& r, int flipper, double angle, double x_end) {
   for (const TrajectoryRow& row : r.trajectory) {
+    if (row.p_WR.x() > x_end) break;
     if (row.joint_angle_rad[flipper] > angle) return row.time_s;
   }
   return std::nullopt;
@@ -153,14 +155,8 @@ void expect_right_front_first(const TrialResult& r) {
   ASSERT_EQ(r.outcome, Outcome::kSuccess) << to_string(r.outcome) << ": " << r.message;
   const double angle = core::deg_to_rad(10.0);
   const double ascent_end_x = 1.2 + kHalfBody + kHalfBody;
-  TrialResult ascent = r;
-  ascent.trajectory.clear();
-  for (const TrajectoryRow& row : r.trajectory) {
-    if (row.p_WR.x() > ascent_end_x) break;
-    ascent.trajectory.push_back(row);
-  }
-  const std::optional<double> rf = first_rise(ascent, 2, angle);
-  const std::optional<double> lf = first_rise(ascent, 0, angle);
+  const std::optional<double> rf = first_rise(r, 2, angle, ascent_end_x);
+  const std::optional<double> lf = first_rise(r, 0, angle, ascent_end_x);
   ASSERT_TRUE(rf.has_value()) << "RF did not rise above 10 deg on the ascent";
   ASSERT_TRUE(lf.has_value()) << "LF did not rise above 10 deg on the ascent";
   EXPECT_LT(*rf, *lf);
