@@ -15,10 +15,11 @@ dir=$(realpath -m "${2:?usage: local-cluster.sh start|stop DIR}")
 conf="$dir/slurm.conf"
 
 if [[ $action == stop ]]; then
-  # SIGTERM to both daemons at once; what is still there after 1 s gets SIGKILL (the cluster
-  # is thrown away, its state need not be saved).
+  # SIGTERM to the three daemons at once; what is still there after 1 s gets SIGKILL (the
+  # cluster is thrown away, its state need not be saved). Waiting for munged too: it removes
+  # its socket and lock files as it exits, which raced with removing DIR right after stop.
   pids=()
-  for file in "$dir/slurmd.pid" "$dir/slurmctld.pid"; do
+  for file in "$dir/slurmd.pid" "$dir/slurmctld.pid" "$dir/munge/munged.pid"; do
     [[ -f $file ]] && pids+=("$(cat "$file")") && rm -f "$file"
   done
   ((${#pids[@]})) && kill "${pids[@]}" 2>/dev/null || true
@@ -29,7 +30,6 @@ if [[ $action == stop ]]; then
     sleep 0.1
   done
   for pid in "${pids[@]}"; do kill -9 "$pid" 2>/dev/null || true; done
-  [[ -f $dir/munge/munged.pid ]] && kill "$(cat "$dir/munge/munged.pid")" 2>/dev/null || true
   exit 0
 fi
 [[ $action == start ]] || { echo "local-cluster.sh: unknown action '$action'" >&2; exit 2; }
