@@ -13,3 +13,5 @@ angular_jitter_stddev_deg: 0.0
 dropout_probability: 0.0
 rolling_shutter: false
 drop_self_returns: true
+range_median_columns: 1      # 1 = off; 5-11 denoise the ranges (src/sensors/README.md)
+range_median_gate_m: 0.06

@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -155,6 +156,8 @@ core::PointCloud Lidar::scan(const RayScene& scene, const core::Pose& X_WR_start
   cloud.time_s.reserve(n);
   ScanCounts local_counts;
   local_counts.rays = static_cast<int>(n);
+  // Per ray: the measured range, NaN without a return (the filter needs the whole scan).
+  std::vector<double> ranges(n, std::numeric_limits<double>::quiet_NaN()), filtered;
 
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -162,7 +165,6 @@ core::PointCloud Lidar::scan(const RayScene& scene, const core::Pose& X_WR_start
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   RTCRayHit16 packet;
   alignas(64) int valid[kPacket];
-  float nominal[kPacket][3];
 
   PoseF X = to_float(X_WR_start * X_RL_);
   for (size_t base = 0; base < n; base += kPacket) {
@@ -180,9 +182,6 @@ core::PointCloud Lidar::scan(const RayScene& scene, const core::Pose& X_WR_start
       }
       const size_t i = base + j;
       float dx = pattern->x[i], dy = pattern->y[i], dz = pattern->z[i];
-      nominal[j][0] = dx;
-      nominal[j][1] = dy;
-      nominal[j][2] = dz;
       if (jitter > 0.0) {
         // Perturb the true beam by small rotations about two axes normal to it.
         const double horizontal = std::sqrt(double(dx) * dx + double(dy) * dy);
@@ -246,13 +245,74 @@ core::PointCloud Lidar::scan(const RayScene& scene, const core::Pose& X_WR_start
         ++local_counts.dropped;
         continue;
       }
-      const core::Vec3 p_L(range * nominal[j][0], range * nominal[j][1], range * nominal[j][2]);
-      cloud.points_R.push_back(R_RL * p_L + p_RL);
-      cloud.time_s.push_back(pattern->t[base + j]);
+      ranges[base + j] = range;
     }
+  }
+  if (c.range_median_columns > 1) {
+    median_filter_ranges(ranges, static_cast<int>(c.channel_elevations_rad.size()),
+                         c.range_median_columns, c.range_median_gate_m, filtered);
+    ranges.swap(filtered);
+  }
+  // Reported along the nominal direction, as an encoder would (jitter moved the beam only).
+  for (size_t i = 0; i < n; ++i) {
+    const double range = ranges[i];
+    if (std::isnan(range)) continue;
+    const core::Vec3 p_L(range * pattern->x[i], range * pattern->y[i], range * pattern->z[i]);
+    cloud.points_R.push_back(R_RL * p_L + p_RL);
+    cloud.time_s.push_back(pattern->t[i]);
   }
   if (counts != nullptr) *counts = local_counts;
   return cloud;
+}
+
+namespace {
+constexpr int kMaxMedianWindow = 31;  // LidarConfig::range_median_columns' upper bound
+
+// Median of values[0, n) after sorting them in place (n <= kMaxMedianWindow: insertion sort);
+// the mean of the middle two for an even n.
+double sorted_median(double* values, int n) {
+  for (int i = 1; i < n; ++i) {
+    const double v = values[i];
+    int k = i;
+    for (; k > 0 && values[k - 1] > v; --k) values[k] = values[k - 1];
+    values[k] = v;
+  }
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+}  // namespace
+
+void median_filter_ranges(const std::vector<double>& ranges, int channels, int columns_window,
+                          double gate_m, std::vector<double>& out) {
+  out = ranges;
+  if (channels < 1 || columns_window <= 1) return;
+  const int columns = static_cast<int>(ranges.size()) / channels;
+  const int half = std::min(columns_window, kMaxMedianWindow) / 2;
+  std::array<double, kMaxMedianWindow> window{}, sorted{}, cluster{};
+  for (int column = 0; column < columns; ++column) {
+    for (int channel = 0; channel < channels; ++channel) {
+      const double own = ranges[static_cast<size_t>(column) * channels + channel];
+      if (std::isnan(own)) continue;
+      int n = 0;
+      for (int d = -half; d <= half; ++d) {
+        const int neighbour = (column + d + columns) % columns;  // the azimuth wraps around
+        const double r = ranges[static_cast<size_t>(neighbour) * channels + channel];
+        if (!std::isnan(r)) window[n++] = r;
+      }
+      std::copy(window.begin(), window.begin() + n, sorted.begin());
+      const double majority = sorted_median(sorted.data(), n);
+      // The surface the ray is on: the window's majority if the ray lies within the gate of
+      // it, else the rays within the gate of its own range (the minority side of a depth
+      // edge), else — it alone — an outlier, which gets the majority.
+      const bool on_majority = std::abs(own - majority) <= gate_m;
+      const double centre = on_majority ? majority : own;
+      int m = 0;
+      for (int k = 0; k < n; ++k) {
+        if (std::abs(window[k] - centre) <= gate_m) cluster[m++] = window[k];
+      }
+      out[static_cast<size_t>(column) * channels + channel] =
+          m > 1 || on_majority ? sorted_median(cluster.data(), m) : majority;
+    }
+  }
 }
 
 }  // namespace crawlbench::sensors

@@ -65,6 +65,12 @@ class Lidar {
   Pattern spinning_;  // (rays_per_scan), set by the constructor for kSpinning
 };
 
+/// The range filter of LidarConfig::range_median_columns on one spinning scan: `ranges` in the
+/// pattern's column-major order (column × channels + channel), NaN where there is no return
+/// (left NaN in `out`).
+void median_filter_ranges(const std::vector<double>& ranges, int channels, int columns_window,
+                          double gate_m, std::vector<double>& out);
+
 /// Pose at fraction s in [0, 1] between a and b: linear in position, slerp in rotation.
 core::Pose interpolate_pose(const core::Pose& a, const core::Pose& b, double s);
 

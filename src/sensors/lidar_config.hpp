@@ -68,6 +68,16 @@ struct LidarConfig {
   /// True: returns from the robot's own links are dropped (a driver's self-filter); the links
   /// still occlude what lies behind them. False: they are reported like any other return.
   bool drop_self_returns = true;
+  /// Range denoising (spinning pattern; not part of the sensor, a driver-side filter as the
+  /// self-filter): each range becomes the median of the ranges in the same channel over this
+  /// many neighbouring columns (itself at the centre) that lie within range_median_gate_m of
+  /// it, or, when none does, of all of them (an isolated outlier). Odd, in [1, 31]; 1 = off.
+  /// Why: Eq. 1 takes the maximum over every point, so it turns zero-mean range noise into a
+  /// bias as large as its upper tail (measured: src/sensors/README.md, "Range denoising").
+  int range_median_columns = 1;
+  /// Ranges differing by more than this belong to different surfaces (a depth edge is kept),
+  /// m, > 0. Default 0.06 m: 4 σ of the presets' 0.015 m noise (difference of two ranges: 2.8 σ).
+  double range_median_gate_m = 0.06;
 
   // ---- mount ----
   /// The sensor sits this far from the URDF's lidar_link, along the axes of R, m, each in
@@ -96,7 +106,8 @@ LidarConfig lidar_preset(const std::string& name);
 /// pattern (spinning | non_repetitive), channels_deg (list), horizontal_resolution_deg,
 /// rotation_rate_hz, min_elevation_deg, max_elevation_deg, point_rate_hz, min_range_m,
 /// max_range_m, range_noise_stddev_m, angular_jitter_stddev_deg, dropout_probability,
-/// range_dropout_start_m, dropout_at_max_range, rolling_shutter, drop_self_returns.
+/// range_dropout_start_m, dropout_at_max_range, rolling_shutter, drop_self_returns,
+/// range_median_columns, range_median_gate_m.
 LidarConfig read_lidar_config(const core::ConfigNode& node);
 
 /// Throws core::InputError if a rule between fields is broken (the reader checks these too).

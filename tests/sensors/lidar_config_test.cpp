@@ -115,6 +115,17 @@ TEST(LidarConfig, MountOffsetIsReadAndShiftsTheSensor) {
   EXPECT_TRUE(lidar.X_RL().linear().isApprox(X_RL_urdf.linear(), 1e-12));
 }
 
+TEST(LidarConfig, RangeMedianNeedsAnOddWindowAndASpinningPattern) {
+  EXPECT_EQ(LidarConfig{}.range_median_columns, 1);  // off unless asked for
+  const LidarConfig c = read("range_median_columns: 5\nrange_median_gate_m: 0.05\n");
+  EXPECT_EQ(c.range_median_columns, 5);
+  EXPECT_DOUBLE_EQ(c.range_median_gate_m, 0.05);
+  EXPECT_THROW(read("range_median_columns: 4\n"), core::ConfigError);
+  EXPECT_THROW(read("range_median_columns: 33\n"), core::ConfigError);
+  EXPECT_THROW(read("range_median_gate_m: 0\n"), core::ConfigError);
+  EXPECT_THROW(read("preset: mid360\nrange_median_columns: 3\n"), core::ConfigError);
+}
+
 TEST(LidarConfig, MountOffsetNeedsThreeComponentsWithinTwoMetres) {
   EXPECT_THROW(read("mount_offset_m: [0, 0.19]\n"), core::ConfigError);
   EXPECT_THROW(read("mount_offset_m: [0, 0, 2.5]\n"), core::ConfigError);

@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 #include <xmmintrin.h>
 
+#include <array>
 #include <cmath>
+#include <limits>
 #include <thread>
+#include <vector>
 
 #include "sensors/ray_scene.hpp"
 #include "test_scenes.hpp"
@@ -87,30 +90,99 @@ TEST(Lidar, RangesInsideABoxWithinOneMillimetre) {
   EXPECT_LT(worst, 1e-3);
 }
 
-TEST(Lidar, RangeNoiseStandardDeviationWithinTenPercentOverAHundredThousandRays) {
+// Range errors of one scan of `config` (a downward() sensor) from 0.5 m above a plane.
+struct RangeErrors {
+  size_t points = 0;
+  double mean = 0.0, stddev = 0.0, largest = 0.0;  // m
+};
+RangeErrors range_errors_over_a_plane(const LidarConfig& config) {
   auto device = make_embree_device();
   RayScene scene(device, testing::flat_ground(50.0));
   scene.commit();
-  LidarConfig config = downward(100, 1000);
-  config.range_noise_stddev_m = 0.02;
-  const Pose X_RL = Pose::Identity();
   const Pose X_WR = core::make_pose(Vec3(0.0, 0.0, 0.5), 0.0, 0.0, 0.0);
-  Lidar lidar(config, X_RL);
+  Lidar lidar(config, Pose::Identity());
   core::Rng rng(2024);
   const core::PointCloud cloud = lidar.scan(scene, X_WR, 0.0, rng);
-  ASSERT_EQ(cloud.points_R.size(), 100000u);
+  RangeErrors e;
   double sum = 0.0, sum2 = 0.0;
   for (const Vec3& p_R : cloud.points_R) {
-    const Vec3 d = p_R.normalized();
-    const double error = p_R.norm() - 0.5 / -d.z();
+    const double error = p_R.norm() - 0.5 / -p_R.normalized().z();
     sum += error;
     sum2 += error * error;
+    e.largest = std::max(e.largest, error);
   }
-  const double n = static_cast<double>(cloud.points_R.size());
-  const double mean = sum / n;
-  const double stddev = std::sqrt(sum2 / n - mean * mean);
-  EXPECT_NEAR(stddev, 0.02, 0.002);
-  EXPECT_LT(std::abs(mean), 5.0 * 0.02 / std::sqrt(n));
+  e.points = cloud.points_R.size();
+  const double n = static_cast<double>(e.points);
+  e.mean = sum / n;
+  e.stddev = std::sqrt(sum2 / n - e.mean * e.mean);
+  return e;
+}
+
+TEST(Lidar, RangeNoiseStandardDeviationWithinTenPercentOverAHundredThousandRays) {
+  LidarConfig config = downward(100, 1000);
+  config.range_noise_stddev_m = 0.02;
+  const RangeErrors e = range_errors_over_a_plane(config);
+  ASSERT_EQ(e.points, 100000u);
+  EXPECT_NEAR(e.stddev, 0.02, 0.002);
+  EXPECT_LT(std::abs(e.mean), 5.0 * 0.02 / std::sqrt(100000.0));
+}
+
+// Ranges are column-major (column × channels + channel): with one channel, the columns in
+// azimuth order.
+constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+
+TEST(RangeMedianFilter, ReplacesAnIsolatedOutlierByItsNeighbours) {
+  std::vector<double> out;
+  median_filter_ranges({1.00, 1.01, 1.30, 0.99, 1.02, 1.00}, 1, 3, 0.06, out);
+  // Column 2 has no neighbour within 0.06 m: median of {1.01, 1.30, 0.99} = 1.01.
+  EXPECT_DOUBLE_EQ(out[2], 1.01);
+  // Column 1: its window {1.00, 1.01, 1.30}; 1.30 is another surface: median of {1.00, 1.01}.
+  EXPECT_DOUBLE_EQ(out[1], 1.005);
+  EXPECT_DOUBLE_EQ(out[4], 1.00);  // {0.99, 1.02, 1.00}
+}
+
+TEST(RangeMedianFilter, KeepsADepthEdgeWhereItIs) {
+  std::vector<double> out;
+  // A 5-column median without the gate would move each edge (one of them across the wrap).
+  for (const std::vector<double>& edge :
+       {std::vector<double>{1.0, 1.0, 1.0, 2.0, 2.0, 2.0}, {1.0, 1.0, 2.0, 2.0, 2.0, 2.0}}) {
+    median_filter_ranges(edge, 1, 5, 0.06, out);
+    EXPECT_EQ(out, edge);
+  }
+}
+
+TEST(RangeMedianFilter, SkipsMissingReturnsWrapsTheAzimuthAndKeepsChannelsApart) {
+  std::vector<double> out;
+  // Two channels: column-major pairs (channel 0, channel 1).
+  const std::vector<double> ranges = {1.00, 5.0, 1.04, 5.0, kNone, 5.0, 1.02, 5.0};
+  median_filter_ranges(ranges, 2, 3, 0.06, out);
+  EXPECT_TRUE(std::isnan(out[4]));
+  EXPECT_DOUBLE_EQ(out[2], 1.02);  // column 1: {1.00, 1.04} without column 2's missing return
+  EXPECT_DOUBLE_EQ(out[0], 1.02);  // column 0 sees column 3 across the wrap: {1.02, 1.00, 1.04}
+  for (int column = 0; column < 4; ++column) EXPECT_DOUBLE_EQ(out[2 * column + 1], 5.0);
+  median_filter_ranges(ranges, 2, 1, 0.06, out);
+  EXPECT_EQ(out.size(), ranges.size());
+  for (size_t i = 0; i < ranges.size(); ++i) {
+    if (!std::isnan(ranges[i])) {
+      EXPECT_EQ(out[i], ranges[i]);  // a window of 1 is no filter
+    }
+  }
+}
+
+TEST(Lidar, RangeMedianOverFiveColumnsHalvesTheNoiseOnAPlaneAndKeepsItsMean) {
+  LidarConfig config = downward(100, 1000);
+  config.range_noise_stddev_m = 0.02;
+  config.range_median_gate_m = 4.0 * 0.02;  // as the default's 0.06 m for the presets' 0.015 m
+  const RangeErrors raw = range_errors_over_a_plane(config);
+  config.range_median_columns = 5;
+  const RangeErrors filtered = range_errors_over_a_plane(config);
+  EXPECT_EQ(filtered.points, raw.points);
+  // The median of 5 Gaussians has σ ≈ 0.54 σ (the sensor looks straight down, so the rays of
+  // one channel all hit the plane at the same true range).
+  EXPECT_NEAR(filtered.stddev / raw.stddev, 0.54, 0.05);
+  EXPECT_LT(std::abs(filtered.mean), 5.0 * 0.02 / std::sqrt(100000.0));
+  // The upper tail Eq. 1's maximum picks shrinks with it.
+  EXPECT_LT(filtered.largest, 0.7 * raw.largest);
 }
 
 TEST(Lidar, DropoutRemovesTheConfiguredFraction) {

@@ -164,8 +164,11 @@ void BM_UpdateLinksAndCommit(benchmark::State& state) {
 }
 BENCHMARK(BM_UpdateLinksAndCommit)->Unit(benchmark::kMicrosecond);
 
+// range_arg: LidarConfig::range_median_columns (1 = off), to read the filter's cost as a ratio.
 void BM_ScanPreset(benchmark::State& state, const std::string& preset) {
-  const Lidar lidar(lidar_preset(preset), world().X_RL);
+  LidarConfig config = lidar_preset(preset);
+  config.range_median_columns = static_cast<int>(state.range(0));
+  const Lidar lidar(config, world().X_RL);
   core::Rng rng(1);
   for (auto _ : state) {
     const core::PointCloud cloud = lidar.scan(*world().scene, world().X_WR, 0.1, rng);
@@ -175,10 +178,19 @@ void BM_ScanPreset(benchmark::State& state, const std::string& preset) {
   state.counters["scans_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK_CAPTURE(BM_ScanPreset, vlp16, std::string("vlp16"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ScanPreset, os0_64, std::string("os0-64"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ScanPreset, os1_64, std::string("os1-64"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ScanPreset, mid360, std::string("mid360"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ScanPreset, vlp16, std::string("vlp16"))
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ScanPreset, os0_64, std::string("os0-64"))
+    ->Arg(1)
+    ->Arg(5)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ScanPreset, os1_64, std::string("os1-64"))
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ScanPreset, mid360, std::string("mid360"))
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 // One 20 Hz control tick of lidar_accumulated with 2 s of history: a new scan every other tick
 // and the fusion of about 20 scans into R.
