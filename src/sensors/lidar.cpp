@@ -157,7 +157,9 @@ core::PointCloud Lidar::scan(const RayScene& scene, const core::Pose& X_WR_start
   ScanCounts local_counts;
   local_counts.rays = static_cast<int>(n);
   // Per ray: the measured range, NaN without a return (the filter needs the whole scan).
-  std::vector<double> ranges(n, std::numeric_limits<double>::quiet_NaN()), filtered;
+  // Reused per thread: 0.5 MB a scan, which malloc would map afresh (page faults) each time.
+  thread_local std::vector<double> ranges, filtered;
+  ranges.assign(n, std::numeric_limits<double>::quiet_NaN());
 
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
