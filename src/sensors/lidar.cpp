@@ -268,10 +268,8 @@ core::PointCloud Lidar::scan(const RayScene& scene, const core::Pose& X_WR_start
 }
 
 namespace {
-constexpr int kMaxMedianWindow = 31;  // LidarConfig::range_median_columns' upper bound
-
-// Median of values[0, n) after sorting them in place (n <= kMaxMedianWindow: insertion sort);
-// the mean of the middle two for an even n.
+// Median of values[0, n) after sorting them in place (insertion sort: n is at most
+// kMaxRangeMedianColumns); the mean of the middle two for an even n.
 double sorted_median(double* values, int n) {
   for (int i = 1; i < n; ++i) {
     const double v = values[i];
@@ -288,8 +286,8 @@ void median_filter_ranges(const std::vector<double>& ranges, int channels, int c
   out = ranges;
   if (channels < 1 || columns_window <= 1) return;
   const int columns = static_cast<int>(ranges.size()) / channels;
-  const int half = std::min(columns_window, kMaxMedianWindow) / 2;
-  std::array<double, kMaxMedianWindow> window{}, sorted{}, cluster{};
+  const int half = std::min(columns_window, kMaxRangeMedianColumns) / 2;
+  std::array<double, kMaxRangeMedianColumns> window{}, sorted{}, cluster{};
   for (int column = 0; column < columns; ++column) {
     for (int channel = 0; channel < channels; ++channel) {
       const double own = ranges[static_cast<size_t>(column) * channels + channel];

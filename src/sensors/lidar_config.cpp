@@ -38,9 +38,10 @@ std::vector<std::string> rule_violations(const LidarConfig& c) {
   if (c.pattern == ScanPattern::kNonRepetitive && c.max_elevation_rad <= c.min_elevation_rad) {
     problems.push_back("max_elevation_deg must be > min_elevation_deg");
   }
-  if (c.range_median_columns < 1 || c.range_median_columns > 31 ||
+  if (c.range_median_columns < 1 || c.range_median_columns > kMaxRangeMedianColumns ||
       c.range_median_columns % 2 == 0) {
-    problems.push_back("range_median_columns must be odd and in [1, 31] (got " +
+    problems.push_back("range_median_columns must be odd and in [1, " +
+                       std::to_string(kMaxRangeMedianColumns) + "] (got " +
                        std::to_string(c.range_median_columns) + ")");
   }
   if (c.range_median_columns > 1 && c.pattern != ScanPattern::kSpinning) {
@@ -159,7 +160,8 @@ LidarConfig read_lidar_config(const core::ConfigNode& node) {
   node.read("dropout_at_max_range", c.dropout_at_max_range, Range::closed(0.0, 1.0));
   node.read("rolling_shutter", c.rolling_shutter);
   node.read("drop_self_returns", c.drop_self_returns);
-  node.read("range_median_columns", c.range_median_columns, Range::closed(1, 31));
+  node.read("range_median_columns", c.range_median_columns,
+            Range::closed(1, kMaxRangeMedianColumns));
   node.read("range_median_gate_m", c.range_median_gate_m, Range::positive());
   if (node.has("mount_offset_m")) {
     std::vector<double> offset;

@@ -24,6 +24,9 @@ enum class ScanPattern {
 /// 64 elevations evenly over [-45°, +45°], rad: the Ouster OS0-64's channels.
 std::vector<double> os0_64_channel_elevations_rad();
 
+/// Upper bound of LidarConfig::range_median_columns.
+constexpr int kMaxRangeMedianColumns = 31;
+
 /// Member initialisers are the os0-64 preset: the default sensor of crawlbench, chosen because
 /// its 90° vertical field of view is the only one of the presets that sees the ground near a
 /// small robot.
@@ -69,9 +72,12 @@ struct LidarConfig {
   /// still occlude what lies behind them. False: they are reported like any other return.
   bool drop_self_returns = true;
   /// Range denoising (spinning pattern; not part of the sensor, a driver-side filter as the
-  /// self-filter): each range becomes the median of the ranges in the same channel over this
-  /// many neighbouring columns (itself at the centre) that lie within range_median_gate_m of
-  /// it, or, when none does, of all of them (an isolated outlier). Odd, in [1, 31]; 1 = off.
+  /// self-filter) over this many neighbouring columns of the same channel, the ray at the
+  /// centre: a ray within range_median_gate_m of the window's median gets the median of the
+  /// window's rays within the gate of that median; a ray on the minority side of a depth edge
+  /// the median of the rays within the gate of its own range; a ray alone on its side (an
+  /// outlier) the window's median (median_filter_ranges). Odd, in [1, kMaxRangeMedianColumns];
+  /// 1 = off.
   /// Why: Eq. 1 takes the maximum over every point, so it turns zero-mean range noise into a
   /// bias as large as its upper tail (measured: src/sensors/README.md, "Range denoising").
   int range_median_columns = 1;

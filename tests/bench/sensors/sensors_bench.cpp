@@ -164,7 +164,7 @@ void BM_UpdateLinksAndCommit(benchmark::State& state) {
 }
 BENCHMARK(BM_UpdateLinksAndCommit)->Unit(benchmark::kMicrosecond);
 
-// range_arg: LidarConfig::range_median_columns (1 = off), to read the filter's cost as a ratio.
+// Arg: LidarConfig::range_median_columns (1 = off), to read the filter's cost as a ratio.
 void BM_ScanPreset(benchmark::State& state, const std::string& preset) {
   LidarConfig config = lidar_preset(preset);
   config.range_median_columns = static_cast<int>(state.range(0));
