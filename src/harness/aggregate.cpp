@@ -1,5 +1,6 @@
 #include "harness/aggregate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <map>
@@ -73,6 +74,10 @@ json group_stats(const std::vector<const json*>& group, const StatisticsConfig& 
   g["trials_with_collision"] = with_collision;
   g["flipper_frontal_impacts_per_trial"] =
       number(mean(metric_values(group, "flipper_frontal_impacts")));
+  const auto side_contacts = metric_values(group, "flipper_side_contacts");
+  g["flipper_side_contacts_per_trial"] = number(mean(side_contacts));
+  g["trials_with_flipper_side_contact"] = static_cast<int>(
+      std::count_if(side_contacts.begin(), side_contacts.end(), [](double v) { return v > 0; }));
   json tilt = json::object();
   for (const char* key : {"max_abs_pitch_rad", "max_abs_roll_rad", "max_tilt_rad"}) {
     const auto v = metric_values(group, key);

@@ -245,8 +245,12 @@ void MetricsObserver::update_contacts(const StepSample& s, double dt) {
   const double cos_cone = std::cos(config_.impact_cone_rad);
   bool hull_active = false, sensor_active = false, impact_active = false;
   double impact_peak = 0.0;
+  std::array<bool, 4> side_active{};
   for (const ContactSample& c : s.contacts) {
     if (c.normal_impulse_Ns <= 0.0) continue;
+    if (c.part == RobotPart::kFlipperSide && c.flipper >= 0 && c.flipper < 4) {
+      side_active[static_cast<size_t>(c.flipper)] = true;
+    }
     if (c.part == RobotPart::kHull || c.part == RobotPart::kSensor) {
       hull_active = true;
       m_.hull_peak_impulse_Ns = std::max(m_.hull_peak_impulse_Ns, c.normal_impulse_Ns);
@@ -267,6 +271,16 @@ void MetricsObserver::update_contacts(const StepSample& s, double dt) {
   if (sensor_active) {
     if (s.time_s - last_sensor_contact_s_ > config_.collision_gap_s) ++m_.sensor_contacts;
     last_sensor_contact_s_ = s.time_s;
+  }
+  bool any_side = false;
+  for (size_t i = 0; i < 4; ++i) {
+    if (!side_active[i]) continue;
+    m_.flipper_side_contact_time_s[i] += dt;
+    any_side = true;
+  }
+  if (any_side) {
+    if (s.time_s - last_side_contact_s_ > config_.collision_gap_s) ++m_.flipper_side_contacts;
+    last_side_contact_s_ = s.time_s;
   }
   if (impact_active) {
     if (s.time_s - last_impact_s_ > config_.collision_gap_s) ++m_.flipper_frontal_impacts;

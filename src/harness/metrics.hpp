@@ -115,6 +115,10 @@ struct TrialMetrics {
   int sensor_contacts = 0;  ///< episodes of sensor contact (also counted as hull collisions)
   int flipper_frontal_impacts = 0;
   double flipper_peak_impact_Ns = 0.0;
+  /// A flipper's side plate on the terrain: the flipper beside an obstacle rather than on it
+  /// (the entrapment the paper's width-aware contact search is meant to prevent).
+  int flipper_side_contacts = 0;                        ///< episodes, any flipper
+  std::array<double, 4> flipper_side_contact_time_s{};  ///< LF, LB, RF, RB
   int mode_switches = 0;
   std::map<std::string, double> time_in_mode_s;
   std::array<double, 4> flipper_travel_rad{};
@@ -165,6 +169,7 @@ class MetricsObserver {
   double last_hull_contact_s_ = -1e300;
   double last_sensor_contact_s_ = -1e300;
   double last_impact_s_ = -1e300;
+  double last_side_contact_s_ = -1e300;
   double next_record_s_ = 0.0;
   std::vector<TrajectoryRow> trajectory_;
 };

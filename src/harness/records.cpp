@@ -61,19 +61,26 @@ json metrics_json(const TrialMetrics& m) {
   j["sensor_contacts"] = m.sensor_contacts;
   j["flipper_frontal_impacts"] = m.flipper_frontal_impacts;
   j["flipper_peak_impact_Ns"] = number(m.flipper_peak_impact_Ns);
+  // Per flipper as an object (LF, LB, RF, RB) plus the sum over the four.
+  static const char* kFlippers[] = {"LF", "LB", "RF", "RB"};
+  auto per_flipper = [&](const char* key, const std::array<double, 4>& values) {
+    json object = json::object();
+    double total = 0.0;
+    for (size_t i = 0; i < 4; ++i) {
+      object[kFlippers[i]] = number(values[i]);
+      total += values[i];
+    }
+    j[key] = object;
+    return total;
+  };
+  j["flipper_side_contacts"] = m.flipper_side_contacts;
+  j["flipper_side_contact_total_s"] =
+      number(per_flipper("flipper_side_contact_time_s", m.flipper_side_contact_time_s));
   j["mode_switches"] = m.mode_switches;
   json modes = json::object();
   for (const auto& [mode, t] : m.time_in_mode_s) modes[mode.empty() ? "none" : mode] = number(t);
   j["time_in_mode_s"] = modes;
-  json travel = json::object();
-  static const char* kFlippers[] = {"LF", "LB", "RF", "RB"};
-  double total = 0.0;
-  for (size_t i = 0; i < 4; ++i) {
-    travel[kFlippers[i]] = number(m.flipper_travel_rad[i]);
-    total += m.flipper_travel_rad[i];
-  }
-  j["flipper_travel_rad"] = travel;
-  j["flipper_travel_total_rad"] = number(total);
+  j["flipper_travel_total_rad"] = number(per_flipper("flipper_travel_rad", m.flipper_travel_rad));
   j["joint_energy_J"] = number(m.joint_energy_J);
   j["steps"] = m.steps;
   return j;

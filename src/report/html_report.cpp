@@ -164,13 +164,15 @@ std::string metrics_table(const json& record) {
   std::ostringstream h;
   h << "<table><tr><th>sim time (s)</th><th>distance made good (m)</th><th>max |pitch| (°)</th>"
        "<th>max |roll| (°)</th><th>max tilt (°)</th><th>hull collisions</th>"
-       "<th>frontal flipper impacts</th><th>mode switches</th></tr><tr>"
+       "<th>frontal flipper impacts</th><th>flipper side contacts</th><th>mode switches</th>"
+       "</tr><tr>"
     << "<td>" << fmt(at(m, {"sim_time_s"}), 2) << "</td><td>"
     << fmt(at(m, {"distance_made_good_m"}), 2) << "</td><td>" << deg(at(m, {"max_abs_pitch_rad"}))
     << "</td><td>" << deg(at(m, {"max_abs_roll_rad"})) << "</td><td>"
     << deg(at(m, {"max_tilt_rad"})) << "</td><td>" << text_of(at(m, {"hull_collisions"}))
     << "</td><td>" << text_of(at(m, {"flipper_frontal_impacts"})) << "</td><td>"
-    << text_of(at(m, {"mode_switches"})) << "</td></tr></table>\n";
+    << text_of(at(m, {"flipper_side_contacts"})) << "</td><td>" << text_of(at(m, {"mode_switches"}))
+    << "</td></tr></table>\n";
   return h.str();
 }
 

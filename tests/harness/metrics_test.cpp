@@ -6,6 +6,8 @@
 #include <functional>
 #include <limits>
 
+#include "harness/aggregate.hpp"
+
 namespace crawlbench::harness {
 namespace {
 
@@ -182,6 +184,47 @@ TEST(Metrics, FlipperFrontalImpactsNeedABackwardNormalAndEnoughImpulse) {
   });
   EXPECT_EQ(o.metrics().flipper_frontal_impacts, 1);
   EXPECT_EQ(o.metrics().flipper_peak_impact_Ns, 2.0);
+}
+
+TEST(Metrics, FlipperSideContactsPerFlipperMergeAcrossShortGaps) {
+  // LF's side plate on a riser during [1.00, 1.30] and [1.35, 1.50] (gap 50 ms: one episode),
+  // RF's during [3.00, 3.10]: 2 episodes, LF 0.30 + 0.15 s, RF 0.10 s. A side plate touching
+  // without impulse, and a flipper belt on a riser, are no side contact.
+  auto in = [](double t, double a, double b) { return t >= a - 1e-9 && t <= b + 1e-9; };
+  const auto o = run(goal_at(10.0, 5.0), {}, 0.01, 5.0, [&](double t) {
+    StepSample s = at(t, 0.01 * t);
+    if (in(t, 1.0, 1.3) || in(t, 1.35, 1.5)) {
+      s.contacts.push_back({RobotPart::kFlipperSide, 0, Vec3(0.5, 0.3, 0.2), Vec3(-1, 1, 0), 0.4});
+    }
+    if (in(t, 3.0, 3.1)) {
+      s.contacts.push_back({RobotPart::kFlipperSide, 2, Vec3(0.5, -0.3, 0.2), Vec3(-1, 0, 0), 0.2});
+    }
+    if (in(t, 2.0, 2.5)) {
+      s.contacts.push_back({RobotPart::kFlipperSide, 1, Vec3(-0.5, 0.3, 0), Vec3(0, 0, 1), 0.0});
+      s.contacts.push_back({RobotPart::kFlipperBelt, 3, Vec3(0.5, -0.3, 0.1), Vec3(-1, 0, 0), 3.0});
+    }
+    return s;
+  });
+  const TrialMetrics m = o.metrics();
+  EXPECT_EQ(m.flipper_side_contacts, 2);
+  EXPECT_NEAR(m.flipper_side_contact_time_s[0], 0.30 + 0.15, 0.021);  // one dt per run start
+  EXPECT_EQ(m.flipper_side_contact_time_s[1], 0.0);
+  EXPECT_NEAR(m.flipper_side_contact_time_s[2], 0.10, 0.011);
+  EXPECT_EQ(m.flipper_side_contact_time_s[3], 0.0);
+}
+
+TEST(Metrics, SummaryCountsFlipperSideContactsPerTrial) {
+  // Three trials with 0, 2 and 1 side-contact episodes: 1.0 per trial, 2 trials with one.
+  std::vector<nlohmann::json> records;
+  for (int episodes : {0, 2, 1}) {
+    records.push_back({{"scenario", "oblique"},
+                       {"outcome", "success"},
+                       {"metrics", {{"flipper_side_contacts", episodes}}}});
+  }
+  const nlohmann::json summary = summarize(records, {"oblique"}, StatisticsConfig{});
+  const nlohmann::json& g = summary["scenarios"][0];
+  EXPECT_DOUBLE_EQ(g["flipper_side_contacts_per_trial"].get<double>(), 1.0);
+  EXPECT_EQ(g["trials_with_flipper_side_contact"].get<int>(), 2);
 }
 
 TEST(Metrics, ModesTravelAndEnergyByHand) {

@@ -216,11 +216,15 @@ TEST(PaperExperimentsLidar, ObliqueStepClimbed) { expect_oblique_climbed(lidar("
 // Known failure, kept with its expectation (issue 6 open): with the LiDAR map RF rises first
 // (1.2-1.5 s) but LF stays below 10 deg on the ascent (-13 to -3 deg; at seed 1 it first passes
 // 10 deg at 20 s, coming down the far side; RF then LF on the ascent in 1 of 20 perturbed
-// trials of paper_robustness_lidar.yaml, oracle 17 of 20): the map reads ~2 cm high (range
-// noise under Eq. 1's max envelope), the body meets the edge pitched up (-12 deg) rather than
-// rolled (oracle -18 deg roll), and LF lies flat on the top. Without range noise 17 of 20
-// perturbed trials rise RF then LF on the ascent, as with the oracle (seed 1: LF peaks just
-// under 10 deg); a 0 voxel accumulation (per-voxel centroids over every point) did not help.
+// trials of paper_robustness_lidar.yaml, oracle 17 of 20; LF's highest on the ascent 0-12 deg,
+// oracle 9-18). What happens: when the step top comes within LF's reach its target leaves
+// -70 deg (x ~ 0.7 m), LF swings up, its side plate catches on the riser and holds there
+// (flipper_side_contact_time_s.LF median 2.05 s, oracle 0.00) while the jam yaws the robot
+// towards the edge (largest yaw on the ascent median 17 deg, oracle 5), and LF ends flat on
+// the top. The map's noise,
+// not its ~2 cm height offset, decides: the noisy map lowered by 2 cm still gives 2 of 20.
+// Without range noise 17 of 20 perturbed trials rise RF then LF on the ascent, as with the
+// oracle; details and the other experiments in src/sensors/README.md.
 TEST(PaperExperimentsLidar, DISABLED_ObliqueStepRightFrontFirst) {
   expect_right_front_first(lidar("oblique"));
 }
