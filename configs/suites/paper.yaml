@@ -58,4 +58,8 @@ scenarios:
     terrain: {type: step, height_m: 0.30, distance_m: 1.2, yaw_deg: -45, length_m: 2.0}
     command: {type: pure_pursuit, waypoints_m: [[5, 0]], speed_mps: 0.2}
     success: {goal: {x_min_m: 4.0}}
+    # Which flipper lifts first on the ascent (Fig. 11: RF, then LF): rises above 10 deg
+    # count while the centre is before x = 1.65 m, where the left rear joint (0.225 m behind
+    # and beside it) reaches the edge x = 1.2 m + y; later ones belong to the far side.
+    metrics: {flipper_rise_deg: 10, flipper_rise_region: {x_max_m: 1.65}}
     trials: 1

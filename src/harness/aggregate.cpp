@@ -78,6 +78,19 @@ json group_stats(const std::vector<const json*>& group, const StatisticsConfig& 
   g["flipper_side_contacts_per_trial"] = number(mean(side_contacts));
   g["trials_with_flipper_side_contact"] = static_cast<int>(
       std::count_if(side_contacts.begin(), side_contacts.end(), [](double v) { return v > 0; }));
+  json rises = json::object();
+  for (const char* flipper : {"LF", "LB", "RF", "RB"}) {
+    int count = 0;
+    for (const json* r : group) {
+      const json* m = r->contains("metrics") ? &(*r)["metrics"] : nullptr;
+      if (m && m->contains("flipper_first_rise_s") &&
+          (*m)["flipper_first_rise_s"].value(flipper, json(nullptr)).is_number()) {
+        ++count;
+      }
+    }
+    rises[flipper] = count;
+  }
+  g["trials_with_flipper_rise"] = rises;
   json tilt = json::object();
   for (const char* key : {"max_abs_pitch_rad", "max_abs_roll_rad", "max_tilt_rad"}) {
     const auto v = metric_values(group, key);

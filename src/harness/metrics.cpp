@@ -174,6 +174,10 @@ MetricsConfig read_metrics_config(const core::ConfigNode& node) {
   node.read_degrees("impact_cone_deg", c.impact_cone_rad, core::Range::closed(0.0, 90.0));
   node.read("divergence_speed_mps", c.divergence_speed_mps, core::Range::positive());
   node.read("record_rate_hz", c.record_rate_hz, core::Range::positive());
+  node.read_degrees("flipper_rise_deg", c.flipper_rise_rad, core::Range::closed(0.0, 90.0));
+  if (node.has("flipper_rise_region")) {
+    c.flipper_rise_region = read_region(node.child("flipper_rise_region"));
+  }
   return c;
 }
 
@@ -340,7 +344,12 @@ std::optional<Outcome> MetricsObserver::observe(const StepSample& s) {
   if (!first_ && s.mode != last_mode_) ++m_.mode_switches;
   m_.time_in_mode_s[s.mode] += dt;
   last_mode_ = s.mode;
+  const bool rise_counts = !config_.flipper_rise_region || config_.flipper_rise_region->contains(p);
   for (size_t j = 0; j < 4; ++j) {
+    if (rise_counts && !m_.flipper_first_rise_s[j] &&
+        s.joint_angle_rad[j] > config_.flipper_rise_rad) {
+      m_.flipper_first_rise_s[j] = s.time_s;
+    }
     m_.flipper_travel_rad[j] += std::fabs(s.joint_angle_rad[j] - last_joint_[j]);
     m_.joint_energy_J += std::fabs(s.joint_torque_Nm[j] * s.joint_velocity_radps[j]) * dt;
   }

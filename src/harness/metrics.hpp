@@ -74,6 +74,10 @@ struct MetricsConfig {
   double impact_cone_rad = 0.7853981633974483;  ///< impact_cone_deg in [0, 90], default 45°
   double divergence_speed_mps = 50.0;           ///< divergence_speed_mps > 0: faster is divergence
   double record_rate_hz = 20.0;                 ///< record_rate_hz > 0: trajectory rows per second
+  double flipper_rise_rad = 0.17453292519943295;  ///< flipper_rise_deg in [0, 90], default 10°:
+                                                  ///< a flipper rises when its angle exceeds it
+  std::optional<Region> flipper_rise_region;      ///< flipper_rise_region: count rises only while
+                                                  ///< the robot origin is inside (e.g. an ascent)
   double robot_mass_kg = 0.0;  ///< set by the runner (not YAML) for the force-angle
                                ///< measure; 0 reports the angle only
 };
@@ -119,6 +123,10 @@ struct TrialMetrics {
   /// (the entrapment the paper's width-aware contact search is meant to prevent).
   int flipper_side_contacts = 0;                        ///< episodes, any flipper
   std::array<double, 4> flipper_side_contact_time_s{};  ///< LF, LB, RF, RB
+  /// When each flipper (LF, LB, RF, RB) first rose above flipper_rise_deg inside
+  /// flipper_rise_region: the order in which the flippers lift, e.g. RF before LF on an
+  /// oblique step (the paper's Fig. 11). Absent: it never did.
+  std::array<std::optional<double>, 4> flipper_first_rise_s{};
   int mode_switches = 0;
   std::map<std::string, double> time_in_mode_s;
   std::array<double, 4> flipper_travel_rad{};

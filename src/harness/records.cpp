@@ -73,6 +73,9 @@ json metrics_json(const TrialMetrics& m) {
     j[key] = object;
     return total;
   };
+  json rises = json::object();
+  for (size_t i = 0; i < 4; ++i) rises[kFlippers[i]] = number(m.flipper_first_rise_s[i]);
+  j["flipper_first_rise_s"] = rises;
   j["flipper_side_contacts"] = m.flipper_side_contacts;
   j["flipper_side_contact_total_s"] =
       number(per_flipper("flipper_side_contact_time_s", m.flipper_side_contact_time_s));

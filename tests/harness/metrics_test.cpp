@@ -6,6 +6,8 @@
 #include <functional>
 #include <limits>
 
+#include "core/config_reader.hpp"
+#include "core/frames.hpp"
 #include "harness/aggregate.hpp"
 
 namespace crawlbench::harness {
@@ -213,18 +215,74 @@ TEST(Metrics, FlipperSideContactsPerFlipperMergeAcrossShortGaps) {
   EXPECT_EQ(m.flipper_side_contact_time_s[3], 0.0);
 }
 
-TEST(Metrics, SummaryCountsFlipperSideContactsPerTrial) {
+TEST(Metrics, FlipperFirstRiseCountsOnlyAboveTheAngleInsideTheRegion) {
+  // x = 0.2 t; the region ends at x = 0.5 m (t = 2.5 s). LF reaches 0.3 rad (17 deg) at
+  // 1.0 s: risen at 1.0. LB stays at 0.1 rad (5.7 deg < 10): never. RB reaches 0.2 rad at
+  // 2.0 s: 2.0. RF reaches 0.3 rad only at 3.0 s, outside the region: never.
+  MetricsConfig c;
+  c.flipper_rise_region = Region{};
+  c.flipper_rise_region->x_max_m = 0.5;
+  const auto o = run(goal_at(10.0, 4.0), c, 0.01, 4.0, [](double t) {
+    StepSample s = at(t, 0.2 * t);
+    s.joint_angle_rad = {t >= 1.0 - 1e-9 ? 0.3 : 0.0, 0.1, t >= 3.0 - 1e-9 ? 0.3 : 0.0,
+                         t >= 2.0 - 1e-9 ? 0.2 : 0.0};
+    return s;
+  });
+  const auto& rise = o.metrics().flipper_first_rise_s;
+  ASSERT_TRUE(rise[0].has_value());
+  EXPECT_NEAR(*rise[0], 1.0, 1e-9);
+  EXPECT_FALSE(rise[1].has_value());
+  EXPECT_FALSE(rise[2].has_value());
+  ASSERT_TRUE(rise[3].has_value());
+  EXPECT_NEAR(*rise[3], 2.0, 1e-9);
+}
+
+std::string metrics_config_error(const std::string& text) {
+  try {
+    core::read_config_string(text, "m.yaml",
+                             [](core::ConfigNode root) { return read_metrics_config(root); });
+  } catch (const core::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Metrics, FlipperRiseConfigIsReadAndChecked) {
+  const MetricsConfig c = core::read_config_string(
+      "flipper_rise_deg: 20\nflipper_rise_region: {x_max_m: 1.65}\n", "m.yaml",
+      [](core::ConfigNode root) { return read_metrics_config(root); });
+  EXPECT_NEAR(c.flipper_rise_rad, core::deg_to_rad(20.0), 1e-12);
+  ASSERT_TRUE(c.flipper_rise_region.has_value());
+  EXPECT_EQ(c.flipper_rise_region->x_max_m, 1.65);
+  const std::string angle = metrics_config_error("flipper_rise_deg: 95\n");
+  EXPECT_NE(angle.find("m.yaml:1"), std::string::npos) << angle;
+  EXPECT_NE(angle.find("flipper_rise_deg"), std::string::npos) << angle;
+  const std::string region = metrics_config_error("flipper_rise_region: {}\n");
+  EXPECT_NE(region.find("a region needs at least one of"), std::string::npos) << region;
+}
+
+TEST(Metrics, SummaryCountsFlipperSideContactsAndRisesPerTrial) {
   // Three trials with 0, 2 and 1 side-contact episodes: 1.0 per trial, 2 trials with one.
+  // LF rose in the first and third, RF in the first only, LB and RB never.
   std::vector<nlohmann::json> records;
-  for (int episodes : {0, 2, 1}) {
-    records.push_back({{"scenario", "oblique"},
-                       {"outcome", "success"},
-                       {"metrics", {{"flipper_side_contacts", episodes}}}});
+  const int episodes[] = {0, 2, 1};
+  const nlohmann::json lf[] = {1.5, nullptr, 2.5}, rf[] = {1.0, nullptr, nullptr};
+  for (int i = 0; i < 3; ++i) {
+    const nlohmann::json rise = {{"LF", lf[i]}, {"LB", nullptr}, {"RF", rf[i]}, {"RB", nullptr}};
+    records.push_back(
+        {{"scenario", "oblique"},
+         {"outcome", "success"},
+         {"metrics", {{"flipper_side_contacts", episodes[i]}, {"flipper_first_rise_s", rise}}}});
   }
   const nlohmann::json summary = summarize(records, {"oblique"}, StatisticsConfig{});
   const nlohmann::json& g = summary["scenarios"][0];
   EXPECT_DOUBLE_EQ(g["flipper_side_contacts_per_trial"].get<double>(), 1.0);
   EXPECT_EQ(g["trials_with_flipper_side_contact"].get<int>(), 2);
+  const nlohmann::json& rises = g["trials_with_flipper_rise"];
+  EXPECT_EQ(rises["LF"].get<int>(), 2);
+  EXPECT_EQ(rises["LB"].get<int>(), 0);
+  EXPECT_EQ(rises["RF"].get<int>(), 1);
+  EXPECT_EQ(rises["RB"].get<int>(), 0);
 }
 
 TEST(Metrics, ModesTravelAndEnergyByHand) {

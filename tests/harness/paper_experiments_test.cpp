@@ -67,16 +67,6 @@ bool traversing_between(const TrialResult& r, double x_min, double x_max) {
   });
 }
 
-/// The first time a flipper's measured angle exceeds `angle` (tip up) before the robot's
-/// origin first passes x = `x_end`, if ever.
-std::optional<double> first_rise(const TrialResult& r, int flipper, double angle, double x_end) {
-  for (const TrajectoryRow& row : r.trajectory) {
-    if (row.p_WR.x() > x_end) break;
-    if (row.joint_angle_rad[flipper] > angle) return row.time_s;
-  }
-  return std::nullopt;
-}
-
 /// A step: edge at x = 1 m, a block 1.5 m deep (far edge x = 2.5 m), the goal at x = 4 m.
 void expect_step_climbed(const TrialResult& r, double height) {
   ASSERT_EQ(r.outcome, Outcome::kSuccess) << to_string(r.outcome) << ": " << r.message;
@@ -148,18 +138,37 @@ void expect_oblique_climbed(const TrialResult& r) {
 }
 
 /// Flippers LF, LB, RF, RB: on the ascent (Fig. 11) RF (index 2) rises above 10 deg before LF
-/// (index 0), and LF does rise. The edge runs x = 1.2 m + y, so the left rear joint (l_b/2
-/// behind and beside the centre) reaches it when the centre is at x = 1.65 m: later rises
-/// belong to the descent from the far edge (x = 3.2 m + y).
+/// (index 0), and LF does rise. The suites' metrics block counts rises only while the centre
+/// is before x = 1.65 m (the left rear joint reaching the edge x = 1.2 m + y; checked by
+/// PaperSuites.ObliqueFlipperRisesCountOnTheAscentOnly): later ones belong to the far side.
 void expect_right_front_first(const TrialResult& r) {
   ASSERT_EQ(r.outcome, Outcome::kSuccess) << to_string(r.outcome) << ": " << r.message;
-  const double angle = core::deg_to_rad(10.0);
-  const double ascent_end_x = 1.2 + kHalfBody + kHalfBody;
-  const std::optional<double> rf = first_rise(r, 2, angle, ascent_end_x);
-  const std::optional<double> lf = first_rise(r, 0, angle, ascent_end_x);
+  const std::optional<double> rf = r.metrics.flipper_first_rise_s[2];
+  const std::optional<double> lf = r.metrics.flipper_first_rise_s[0];
   ASSERT_TRUE(rf.has_value()) << "RF did not rise above 10 deg on the ascent";
   ASSERT_TRUE(lf.has_value()) << "LF did not rise above 10 deg on the ascent";
   EXPECT_LT(*rf, *lf);
+}
+
+// What expect_right_front_first reads is configured in the suites: check it there, so a changed
+// suite cannot loosen the test (10 deg, the centre before the left rear joint meets the edge).
+TEST(PaperSuites, ObliqueFlipperRisesCountOnTheAscentOnly) {
+  for (const char* suite_file :
+       {"paper.yaml", "paper_lidar.yaml", "paper_robustness.yaml", "paper_robustness_lidar.yaml",
+        "paper_fixed.yaml", "paper_imu_leveling.yaml", "paper_synchronized_2d.yaml"}) {
+    SCOPED_TRACE(suite_file);
+    const SuiteSpec suite =
+        read_suite_file(fs::path(CRAWLBENCH_SOURCE_DIR) / "configs/suites" / suite_file);
+    TrialSelection selection;
+    selection.filter = "oblique";
+    const std::vector<TrialRef> refs = expand_trials(suite, selection);
+    ASSERT_FALSE(refs.empty());
+    const MetricsConfig m = make_trial(suite, refs.front()).metrics;
+    EXPECT_NEAR(m.flipper_rise_rad, core::deg_to_rad(10.0), 1e-12);
+    ASSERT_TRUE(m.flipper_rise_region.has_value());
+    ASSERT_TRUE(m.flipper_rise_region->x_max_m.has_value());
+    EXPECT_NEAR(*m.flipper_rise_region->x_max_m, 1.2 + kHalfBody + kHalfBody, 1e-12);
+  }
 }
 
 // ---- Oracle map (the paper's dense, occlusion-free cloud): everything the paper reports.
