@@ -230,8 +230,8 @@ TEST(PaperExperimentsLidar, ObliqueStepClimbed) { expect_oblique_climbed(lidar("
 // -70 deg (x ~ 0.7 m), LF swings up, its side plate catches on the riser and holds there
 // (flipper_side_contact_time_s.LF median 2.05 s, oracle 0.00) while the jam yaws the robot
 // towards the edge (largest yaw on the ascent median 17 deg, oracle 5), and LF ends flat on
-// the top. The map's noise,
-// not its ~2 cm height offset, decides: the noisy map lowered by 2 cm still gives 2 of 20.
+// the top. The map's roughness, not its ~2 cm height offset, decides: the noisy map lowered by
+// 2 cm still gives 2 of 20, and the oracle map with 5 mm of white height noise 5 of 20.
 // Without range noise 17 of 20 perturbed trials rise RF then LF on the ascent, as with the
 // oracle; details and the other experiments in src/sensors/README.md.
 TEST(PaperExperimentsLidar, DISABLED_ObliqueStepRightFrontFirst) {
