@@ -7,6 +7,8 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "core/robot_part.hpp"
+
 namespace crawlbench::control {
 namespace {
 
@@ -87,10 +89,9 @@ Kinematics from_api(const api::Kinematics& a) {
 }
 
 void check_output(const api::TickOutput& output, const std::string& who) {
-  static constexpr const char* kNames[4] = {"LF", "LB", "RF", "RB"};
   for (int i = 0; i < 4; ++i) {
     if (!std::isfinite(output.joint_targets_rad[i])) {
-      throw ControllerError(who + " returned a non-finite " + kNames[i] + " target");
+      throw ControllerError(who + " returned a non-finite " + core::kFlipperNames[i] + " target");
     }
   }
   if (output.has_belt_speed && !std::isfinite(output.belt_speed_mps)) {

@@ -1,20 +1,10 @@
 #include "control/controller.hpp"
 
+#include "core/robot_part.hpp"
+
 namespace crawlbench::control {
 
-std::string_view flipper_name(Flipper f) {
-  switch (f) {
-    case Flipper::kLF:
-      return "LF";
-    case Flipper::kLB:
-      return "LB";
-    case Flipper::kRF:
-      return "RF";
-    case Flipper::kRB:
-      return "RB";
-  }
-  return "?";
-}
+std::string_view flipper_name(Flipper f) { return core::kFlipperNames[static_cast<size_t>(f)]; }
 
 std::string_view mode_name(Mode mode) {
   switch (mode) {

@@ -16,7 +16,7 @@
 
 namespace crawlbench::control {
 
-/// Flipper order everywhere: LF, LB, RF, RB.
+/// Flipper order everywhere: LF, LB, RF, RB (core::kFlipperNames).
 enum class Flipper : int { kLF = 0, kLB = 1, kRF = 2, kRB = 3 };
 inline constexpr std::array<Flipper, 4> kFlippers = {Flipper::kLF, Flipper::kLB, Flipper::kRF,
                                                      Flipper::kRB};

@@ -1,8 +1,14 @@
 #pragma once
 /// Which part of the robot a contact touches: the label the simulator puts on every contact and
-/// the metrics count collisions by. One vocabulary for both layers.
+/// the metrics count collisions by; and the names of the four flippers. One vocabulary for every
+/// layer.
+
+#include <array>
 
 namespace crawlbench::core {
+
+/// The flippers in the order every per-flipper array uses (joint targets, angles, metrics).
+inline constexpr std::array<const char*, 4> kFlipperNames = {"LF", "LB", "RF", "RB"};
 
 enum class RobotPart {
   kMainBelt,     ///< the running surface of a body track (incl. the arcs round its pulleys)

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/frames.hpp"
+#include "core/robot_part.hpp"
 #include "harness/statistics.hpp"
 
 namespace crawlbench::harness {
@@ -79,7 +80,7 @@ json group_stats(const std::vector<const json*>& group, const StatisticsConfig& 
   g["trials_with_flipper_side_contact"] = static_cast<int>(
       std::count_if(side_contacts.begin(), side_contacts.end(), [](double v) { return v > 0; }));
   json rises = json::object();
-  for (const char* flipper : {"LF", "LB", "RF", "RB"}) {
+  for (const char* flipper : core::kFlipperNames) {
     int count = 0;
     for (const json* r : group) {
       const json* m = r->contains("metrics") ? &(*r)["metrics"] : nullptr;

@@ -95,7 +95,7 @@ void MapDumper::write(const TickView& view, double requested_s) const {
   const api::TickInput& in = view.input;
   tick["imu"] = {{"roll_rad", in.roll_rad}, {"pitch_rad", in.pitch_rad}};
   tick["command"] = {{"v_mps", in.command_v_mps}, {"omega_radps", in.command_omega_radps}};
-  tick["flipper_order"] = json::array({"LF", "LB", "RF", "RB"});
+  tick["flipper_order"] = core::kFlipperNames;
   tick["joint_angles_rad"] = array4(in.joint_angles_rad);
   tick["joint_targets_rad"] = array4(view.output.joint_targets_rad);
   tick["mode"] = view.output.mode != nullptr ? view.output.mode : "none";

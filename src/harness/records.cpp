@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/robot_part.hpp"
 #include "core/version.hpp"
 
 namespace crawlbench::harness {
@@ -62,19 +63,18 @@ json metrics_json(const TrialMetrics& m) {
   j["flipper_frontal_impacts"] = m.flipper_frontal_impacts;
   j["flipper_peak_impact_Ns"] = number(m.flipper_peak_impact_Ns);
   // Per flipper as an object (LF, LB, RF, RB) plus the sum over the four.
-  static const char* kFlippers[] = {"LF", "LB", "RF", "RB"};
   auto per_flipper = [&](const char* key, const std::array<double, 4>& values) {
     json object = json::object();
     double total = 0.0;
     for (size_t i = 0; i < 4; ++i) {
-      object[kFlippers[i]] = number(values[i]);
+      object[core::kFlipperNames[i]] = number(values[i]);
       total += values[i];
     }
     j[key] = object;
     return total;
   };
   json rises = json::object();
-  for (size_t i = 0; i < 4; ++i) rises[kFlippers[i]] = number(m.flipper_first_rise_s[i]);
+  for (size_t i = 0; i < 4; ++i) rises[core::kFlipperNames[i]] = number(m.flipper_first_rise_s[i]);
   j["flipper_first_rise_s"] = rises;
   j["flipper_side_contacts"] = m.flipper_side_contacts;
   j["flipper_side_contact_total_s"] =

@@ -8,6 +8,7 @@
 #include "core/config_reader.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "core/robot_part.hpp"
 #include "harness/distributions.hpp"
 #include "harness/records.hpp"
 #include "harness/simulation_runner.hpp"
@@ -72,11 +73,10 @@ std::vector<harness::TrajectoryRow> read_trajectory_csv(const fs::path& file) {
   const size_t c_time = column("time_s");
   const size_t c_pos[3] = {column("x_m"), column("y_m"), column("z_m")};
   const size_t c_rpy[3] = {column("roll_rad"), column("pitch_rad"), column("yaw_rad")};
-  const char* kFlippers[4] = {"LF", "LB", "RF", "RB"};
   size_t c_angle[4], c_target[4];
   for (int f = 0; f < 4; ++f) {
-    c_angle[f] = column(std::string("angle_") + kFlippers[f] + "_rad");
-    c_target[f] = column(std::string("target_") + kFlippers[f] + "_rad");
+    c_angle[f] = column(std::string("angle_") + core::kFlipperNames[f] + "_rad");
+    c_target[f] = column(std::string("target_") + core::kFlipperNames[f] + "_rad");
   }
   const size_t c_mode = column("mode");
   std::vector<harness::TrajectoryRow> rows;

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/robot_part.hpp"
 #include "robot/robot_model.hpp"
 #include "robot/tessellate.hpp"
 
@@ -358,11 +359,10 @@ void attach_robot_config(RobotModel& model, const RobotConfig& config, const std
     }
     model.belts.push_back(std::move(belt));
   }
-  static const char* kFlipperNames[4] = {"LF", "LB", "RF", "RB"};
   for (int f = 0; f < 4; ++f) {
     auto j = model.find_joint(config.flipper_joints[f]);
     if (!j) {
-      problems.push_back(std::string("flipper_joints[") + kFlipperNames[f] + "]: joint '" +
+      problems.push_back(std::string("flipper_joints[") + core::kFlipperNames[f] + "]: joint '" +
                          config.flipper_joints[f] + "' is not in the URDF");
       continue;
     }
