@@ -20,12 +20,21 @@ json number(const std::optional<double>& x) {
   return x && std::isfinite(*x) ? json(*x) : json(nullptr);
 }
 
-std::vector<double> metric_values(const std::vector<const json*>& records, const char* key) {
+/// The numeric values of metrics[key] (or metrics[key][sub_key], for per-flipper objects)
+/// over the records; absent and null values are skipped.
+std::vector<double> metric_values(const std::vector<const json*>& records, const char* key,
+                                  const char* sub_key = nullptr) {
   std::vector<double> v;
   for (const json* r : records) {
     if (!r->contains("metrics")) continue;
     const json& m = (*r)["metrics"];
-    if (m.contains(key) && m[key].is_number()) v.push_back(m[key].get<double>());
+    if (!m.contains(key)) continue;
+    const json* value = &m[key];
+    if (sub_key != nullptr) {
+      if (!value->is_object() || !value->contains(sub_key)) continue;
+      value = &(*value)[sub_key];
+    }
+    if (value->is_number()) v.push_back(value->get<double>());
   }
   return v;
 }
@@ -81,15 +90,7 @@ json group_stats(const std::vector<const json*>& group, const StatisticsConfig& 
       std::count_if(side_contacts.begin(), side_contacts.end(), [](double v) { return v > 0; }));
   json rises = json::object();
   for (const char* flipper : core::kFlipperNames) {
-    int count = 0;
-    for (const json* r : group) {
-      const json* m = r->contains("metrics") ? &(*r)["metrics"] : nullptr;
-      if (m && m->contains("flipper_first_rise_s") &&
-          (*m)["flipper_first_rise_s"].value(flipper, json(nullptr)).is_number()) {
-        ++count;
-      }
-    }
-    rises[flipper] = count;
+    rises[flipper] = metric_values(group, "flipper_first_rise_s", flipper).size();
   }
   g["trials_with_flipper_rise"] = rises;
   json tilt = json::object();
