@@ -268,16 +268,19 @@ core::PointCloud Lidar::scan(const RayScene& scene, const core::Pose& X_WR_start
 }
 
 namespace {
-// Median of values[0, n) after sorting them in place (insertion sort: n is at most
-// kMaxRangeMedianColumns); the mean of the middle two for an even n.
-double sorted_median(double* values, int n) {
+// Median of values[0, n), already in ascending order; the mean of the middle two for an even n.
+double median_of_sorted(const double* values, int n) {
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// Insertion sort: n is at most kMaxRangeMedianColumns.
+void sort_small(double* values, int n) {
   for (int i = 1; i < n; ++i) {
     const double v = values[i];
     int k = i;
     for (; k > 0 && values[k - 1] > v; --k) values[k] = values[k - 1];
     values[k] = v;
   }
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 }  // namespace
 
@@ -287,7 +290,7 @@ void median_filter_ranges(const std::vector<double>& ranges, int channels, int c
   if (channels < 1 || columns_window <= 1) return;
   const int columns = static_cast<int>(ranges.size()) / channels;
   const int half = std::min(columns_window, kMaxRangeMedianColumns) / 2;
-  std::array<double, kMaxRangeMedianColumns> window{}, sorted{}, cluster{};
+  std::array<double, kMaxRangeMedianColumns> window{};
   for (int column = 0; column < columns; ++column) {
     for (int channel = 0; channel < channels; ++channel) {
       const double own = ranges[static_cast<size_t>(column) * channels + channel];
@@ -298,19 +301,21 @@ void median_filter_ranges(const std::vector<double>& ranges, int channels, int c
         const double r = ranges[static_cast<size_t>(neighbour) * channels + channel];
         if (!std::isnan(r)) window[n++] = r;
       }
-      std::copy(window.begin(), window.begin() + n, sorted.begin());
-      const double majority = sorted_median(sorted.data(), n);
+      sort_small(window.data(), n);
+      const double majority = median_of_sorted(window.data(), n);
       // The surface the ray is on: the window's majority if the ray lies within the gate of
       // it, else the rays within the gate of its own range (the minority side of a depth
-      // edge), else — it alone — an outlier, which gets the majority.
+      // edge), else — it alone — an outlier, which gets the majority. The rays within the
+      // gate of a value are a contiguous run of the sorted window.
       const bool on_majority = std::abs(own - majority) <= gate_m;
       const double centre = on_majority ? majority : own;
-      int m = 0;
-      for (int k = 0; k < n; ++k) {
-        if (std::abs(window[k] - centre) <= gate_m) cluster[m++] = window[k];
-      }
+      int lo = 0;
+      while (lo < n && !(std::abs(window[lo] - centre) <= gate_m)) ++lo;
+      int hi = lo;
+      while (hi < n && std::abs(window[hi] - centre) <= gate_m) ++hi;
+      const int m = hi - lo;
       out[static_cast<size_t>(column) * channels + channel] =
-          m > 1 || on_majority ? sorted_median(cluster.data(), m) : majority;
+          m > 1 || on_majority ? median_of_sorted(window.data() + lo, m) : majority;
     }
   }
 }
