@@ -112,6 +112,12 @@ json group_stats(const std::vector<const json*>& group, const StatisticsConfig& 
   g["distance_made_good_m"] = {
       {"mean", number(mean(metric_values(group, "distance_made_good_m")))}};
   g["joint_energy_J"] = {{"mean", number(mean(metric_values(group, "joint_energy_J")))}};
+  const auto injected = metric_values(group, "energy_injected_J");
+  const auto nonphysical = metric_values(group, "nonphysical_events");
+  g["energy_injected_J"] = {{"p50", number(percentile(injected, 50))},
+                            {"max", number(percentile(injected, 100))}};
+  g["trials_with_nonphysical_events"] = static_cast<int>(
+      std::count_if(nonphysical.begin(), nonphysical.end(), [](double v) { return v > 0; }));
   g["mode_switches"] = {{"mean", number(mean(metric_values(group, "mode_switches")))}};
   g["min_stability_angle_rad"] = {
       {"p05", number(percentile(metric_values(group, "min_stability_angle_rad"), 5))}};
@@ -225,15 +231,16 @@ std::string summary_markdown(const json& summary) {
   out << "| scenario | trials | success rate [" << fixed(st["confidence"], 0, 100)
       << "% Wilson] | reliability @" << fixed(st["reliability_confidence"], 0, 100)
       << "% | errors | collisions/trial | p95 max pitch (deg) | p95 max roll (deg) | time to "
-         "goal (s) |\n";
-  out << "|---|---:|---|---:|---:|---:|---:|---:|---:|\n";
+         "goal (s) | max energy injected (J) |\n";
+  out << "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|\n";
   auto row = [&](const std::string& name, const json& g) {
     out << "| " << name << " | " << g["trials"].get<size_t>() << " | " << rate_cell(g) << " | "
         << fixed(g["reliability"]["demonstrated"], 3) << " | " << g["errors"].get<size_t>() << " | "
         << fixed(g["collision_rate"], 2) << " | "
         << fixed(g["tilt"]["max_abs_pitch_rad"]["p95"], 1, deg) << " | "
         << fixed(g["tilt"]["max_abs_roll_rad"]["p95"], 1, deg) << " | "
-        << fixed(g["time_to_goal_s"]["mean"], 2) << " |\n";
+        << fixed(g["time_to_goal_s"]["mean"], 2) << " | " << fixed(g["energy_injected_J"]["max"], 2)
+        << " |\n";
   };
   for (const json& g : summary["scenarios"]) row(g["scenario"].get<std::string>(), g);
   row("**all**", summary["overall"]);

@@ -226,6 +226,22 @@ void MetricsObserver::end(Outcome outcome, std::string message) {
 
 void MetricsObserver::fail(const std::string& message) { end(Outcome::kError, message); }
 
+void MetricsObserver::audit_energy(double largest_injection_J, int events,
+                                   const std::string& first_event) {
+  m_.energy_injected_J = largest_injection_J;
+  m_.nonphysical_events = events;
+  if (events == 0) return;
+  std::string message = "non-physical motion (" + std::to_string(events) +
+                        (events == 1 ? " episode" : " episodes") + "), first at " + first_event;
+  if (outcome_ && *outcome_ != Outcome::kError) {
+    message += "; the trial would have ended as " + std::string(to_string(*outcome_));
+  } else if (outcome_) {
+    message += "; then: " + message_;
+  }
+  outcome_ = Outcome::kError;
+  message_ = std::move(message);
+}
+
 void MetricsObserver::record(const StepSample& s, const core::RollPitchYaw& rpy) {
   TrajectoryRow row;
   row.time_s = s.time_s;

@@ -131,6 +131,12 @@ struct TrialMetrics {
   std::map<std::string, double> time_in_mode_s;
   std::array<double, 4> flipper_travel_rad{};
   double joint_energy_J = 0.0;
+  /// The physics audit (sim/energy_audit.hpp): the largest gain of the robot's and the debris'
+  /// mechanical energy beyond the actuators' work within the audit window, J (>= 0), and the
+  /// episodes above the tolerance. Any episode makes the trial an error: a launch is the
+  /// simulator's, never the controller's.
+  double energy_injected_J = 0.0;
+  int nonphysical_events = 0;
   size_t steps = 0;
 };
 
@@ -145,6 +151,10 @@ class MetricsObserver {
   bool done() const { return outcome_.has_value(); }
   /// Ends the trial as error (e.g. the simulator threw) unless it has ended already.
   void fail(const std::string& message);
+  /// The physics audit's verdict, given once when the trial has ended: the largest injection,
+  /// the number of episodes above the tolerance and the first one in words. With any episode
+  /// the outcome becomes error (naming it and the outcome it replaced), whatever it was.
+  void audit_energy(double largest_injection_J, int events, const std::string& first_event);
 
   std::optional<Outcome> outcome() const { return outcome_; }
   const std::string& message() const { return message_; }

@@ -85,6 +85,8 @@ json metrics_json(const TrialMetrics& m) {
   j["time_in_mode_s"] = modes;
   j["flipper_travel_total_rad"] = number(per_flipper("flipper_travel_rad", m.flipper_travel_rad));
   j["joint_energy_J"] = number(m.joint_energy_J);
+  j["energy_injected_J"] = number(m.energy_injected_J);
+  j["nonphysical_events"] = m.nonphysical_events;
   j["steps"] = m.steps;
   return j;
 }

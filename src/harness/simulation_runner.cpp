@@ -404,6 +404,10 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
   } catch (const sim::DivergenceError& e) {
     observer.fail(std::string("physics diverged: ") + e.what());
   }
+  const sim::EnergyAudit& audit = world.energy_audit();
+  observer.audit_energy(
+      audit.largest_injection_J(), static_cast<int>(audit.injections().size()),
+      audit.injections().empty() ? std::string() : world.describe(audit.injections().front()));
   return result_from_observer(observer, context.record_trajectory);
 }
 

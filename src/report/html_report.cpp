@@ -165,14 +165,14 @@ std::string metrics_table(const json& record) {
   h << "<table><tr><th>sim time (s)</th><th>distance made good (m)</th><th>max |pitch| (°)</th>"
        "<th>max |roll| (°)</th><th>max tilt (°)</th><th>hull collisions</th>"
        "<th>frontal flipper impacts</th><th>flipper side contacts</th><th>mode switches</th>"
-       "</tr><tr>"
+       "<th>energy injected (J)</th></tr><tr>"
     << "<td>" << fmt(at(m, {"sim_time_s"}), 2) << "</td><td>"
     << fmt(at(m, {"distance_made_good_m"}), 2) << "</td><td>" << deg(at(m, {"max_abs_pitch_rad"}))
     << "</td><td>" << deg(at(m, {"max_abs_roll_rad"})) << "</td><td>"
     << deg(at(m, {"max_tilt_rad"})) << "</td><td>" << text_of(at(m, {"hull_collisions"}))
     << "</td><td>" << text_of(at(m, {"flipper_frontal_impacts"})) << "</td><td>"
     << text_of(at(m, {"flipper_side_contacts"})) << "</td><td>" << text_of(at(m, {"mode_switches"}))
-    << "</td></tr></table>\n";
+    << "</td><td>" << fmt(at(m, {"energy_injected_J"}), 2) << "</td></tr></table>\n";
   return h.str();
 }
 
@@ -335,7 +335,8 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
     << static_cast<int>(std::lround(100 * confidence))
     << " %]</th><th>reliability demonstrated</th><th class=\"l\">outcomes</th>"
        "<th>collisions / trial</th><th>p95 max |pitch| (°)</th><th>p95 max |roll| (°)</th>"
-       "<th>p95 max tilt (°)</th><th>mean time to goal (s)</th></tr>\n";
+       "<th>p95 max tilt (°)</th><th>mean time to goal (s)</th>"
+       "<th>max energy injected (J)</th><th>non-physical trials</th></tr>\n";
   auto summary_row = [&](const std::string& name, const json& g) {
     const bool all_ok = g.value("successes", 0) == g.value("trials", -1);
     h << "<tr><td class=\"l\">" << core::escape_xml(name) << "</td><td>" << text_of(g["trials"])
@@ -346,7 +347,9 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
       << deg(at(g, {"tilt", "max_abs_pitch_rad", "p95"})) << "</td><td>"
       << deg(at(g, {"tilt", "max_abs_roll_rad", "p95"})) << "</td><td>"
       << deg(at(g, {"tilt", "max_tilt_rad", "p95"})) << "</td><td>"
-      << fmt(at(g, {"time_to_goal_s", "mean"}), 1) << "</td></tr>\n";
+      << fmt(at(g, {"time_to_goal_s", "mean"}), 1) << "</td><td>"
+      << fmt(at(g, {"energy_injected_J", "max"}), 2) << "</td><td>"
+      << text_of(at(g, {"trials_with_nonphysical_events"})) << "</td></tr>\n";
   };
   if (summary.contains("scenarios")) {
     for (const json& g : summary["scenarios"]) summary_row(g.value("scenario", "?"), g);

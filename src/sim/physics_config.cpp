@@ -10,6 +10,7 @@ PhysicsConfig read_physics_config(const core::ConfigNode& node) {
   node.read("solver_iterations", c.solver_iterations, Range::closed(1, 1000));
   node.read("erp", c.erp, Range::closed(0.0, 1.0));
   node.read("split_impulse", c.split_impulse);
+  node.read("split_impulse_threshold_m", c.split_impulse_threshold_m, Range::closed(0.0, 0.1));
   node.read("belt_friction", c.belt_friction, Range::closed(0.0, 5.0));
   node.read("hull_friction", c.hull_friction, Range::closed(0.0, 5.0));
   node.read("restitution", c.restitution, Range::closed(0.0, 1.0));
@@ -18,6 +19,8 @@ PhysicsConfig read_physics_config(const core::ConfigNode& node) {
   node.read("cross_slip_friction_scale", c.cross_slip_friction_scale, Range::closed(0.0, 1.0));
   node.read("belt_model", c.belt_model);
   node.read("loose_piece_friction", c.loose_piece_friction, Range::closed(0.0, 5.0));
+  node.read("energy_window_s", c.energy_window_s, Range::left_open(0.0, 10.0));
+  node.read("energy_tolerance_J", c.energy_tolerance_J, Range::positive());
   node.read("max_linear_speed_mps", c.max_linear_speed_mps, Range::positive());
   node.read("max_angular_speed_radps", c.max_angular_speed_radps, Range::positive());
   node.read("below_terrain_m", c.below_terrain_m, Range::positive());

@@ -12,10 +12,15 @@ struct PhysicsConfig {
   /// ramp and step-climb poses agree within 1 cm and 0.01 rad, climb times within 0.1 s, and
   /// the spin-in-place yaw within 0.01 rad; at 1/500 the spin yaw is off by 0.025 rad (4.6 %).
   double dt_s = 1.0 / 1000.0;
-  double gravity_mps2 = 9.81;         ///< magnitude along -z of W, m/s^2, in [0, 50]
-  int solver_iterations = 50;         ///< sequential-impulse iterations, in [1, 1000]
-  double erp = 0.2;                   ///< contact error reduction, in [0, 1]
-  bool split_impulse = true;          ///< position correction without adding energy
+  double gravity_mps2 = 9.81;  ///< magnitude along -z of W, m/s^2, in [0, 50]
+  int solver_iterations = 50;  ///< sequential-impulse iterations, in [1, 1000]
+  double erp = 0.2;            ///< contact error reduction, in [0, 1]
+  bool split_impulse = true;   ///< position correction without adding energy
+  /// Contacts penetrating deeper than this are pushed out by split impulse (positions only);
+  /// shallower ones by Baumgarte (a velocity of erp * depth / dt, which adds kinetic energy:
+  /// 2 m/s for 1 cm at 1 ms). Bullet's default is 0.04 m; 0 puts every penetrating contact on
+  /// split impulse, which the energy audit showed is needed (issue 17). m, in [0, 0.1].
+  double split_impulse_threshold_m = 0.0;
   double belt_friction = 0.8;         ///< Coulomb mu of belt-terrain contacts, in [0, 5]
   double hull_friction = 0.5;         ///< mu of chassis, side-plate and sensor contacts, [0, 5]
   double restitution = 0.0;           ///< of every robot contact, in [0, 1]
@@ -30,6 +35,14 @@ struct PhysicsConfig {
   /// "bare Bullet" baseline of the benchmark, and for debugging. Not for trials.
   bool belt_model = true;
   double loose_piece_friction = 0.8;  ///< mu of loose debris with terrain, in [0, 5]
+  // The energy audit (sim/energy_audit.hpp): robot and debris energy may only grow by the
+  // actuators' work. An injection is a gain beyond it within energy_window_s.
+  double energy_window_s = 0.1;  ///< s, in (0, 10]
+  /// Largest injection that is not a defect, J, > 0. 10 J is the energy to lift the 47 kg
+  /// crawler by 2.2 cm, or to give it 0.65 m/s: three times the largest gain the tests measured
+  /// in physical motion (the split-impulse position correction and the discrete work sums,
+  /// tests/sim/energy_audit_test.cpp), a twentieth of the launches it exists to catch.
+  double energy_tolerance_J = 10.0;
   // Divergence: any of these ends the world with sim::DivergenceError.
   double max_linear_speed_mps = 20.0;      ///< any robot body, m/s, > 0
   double max_angular_speed_radps = 100.0;  ///< any robot body, rad/s, > 0

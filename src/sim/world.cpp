@@ -9,10 +9,13 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 
 #include "core/error.hpp"
+#include "sim/belt_contact.hpp"
+#include "sim/energy_audit.hpp"
 
 namespace crawlbench::sim {
 
@@ -44,8 +47,9 @@ bool finite(const btVector3& v) {
 
 // Tags in btCollisionObject::getUserIndex2().
 constexpr int kTagRobot = 1;
-constexpr int kTagTerrain = 2;
+constexpr int kTagTerrain = 2;  // the terrain's triangle mesh
 constexpr int kTagLoose = 3;
+constexpr int kTagSolid = 4;  // a static convex solid of the terrain (a rubble piece)
 
 // Bullet's hinge angle reads opposite to the URDF joint angle for our frame choice: with
 // useReferenceFrameA = false, getHingeAngle() = atan2(yB . xA, yB . yA) = -q when B is turned
@@ -53,8 +57,40 @@ constexpr int kTagLoose = 3;
 // of this; tests/sim/world_test.cpp pins it through link poses).
 constexpr double kHingeSign = -1.0;
 
-// A belt contact whose belt axis is this close to the contact normal is on the belt's side face.
-constexpr double kSideFaceCos = 0.7;
+// Centre of mass of a uniform closed solid (signed tetrahedra from the origin); the vertex mean
+// for an open or flat mesh.
+core::Vec3 centre_of_mass(const std::vector<core::Vec3>& vertices,
+                          const std::vector<std::array<uint32_t, 3>>& triangles) {
+  double volume = 0.0;
+  core::Vec3 moment = core::Vec3::Zero();
+  for (const auto& t : triangles) {
+    const core::Vec3& a = vertices[t[0]];
+    const core::Vec3& b = vertices[t[1]];
+    const core::Vec3& c = vertices[t[2]];
+    const double v = a.dot(b.cross(c)) / 6.0;
+    volume += v;
+    moment += v * (a + b + c) / 4.0;
+  }
+  if (std::abs(volume) > 1e-12) return moment / volume;
+  core::Vec3 mean = core::Vec3::Zero();
+  for (const auto& p : vertices) mean += p;
+  return mean / static_cast<double>(std::max<size_t>(vertices.size(), 1));
+}
+
+// Energy of one rigid body: translational and rotational kinetic, and gravity's potential
+// (zero at z = 0 of W).
+BodyEnergy body_energy(const btRigidBody& rb, double gravity) {
+  BodyEnergy e;
+  if (rb.getInvMass() <= 0) return e;
+  const double m = 1.0 / rb.getInvMass();
+  const btVector3 w_local = rb.getWorldTransform().getBasis().transpose() * rb.getAngularVelocity();
+  const btVector3 I = rb.getLocalInertia();
+  e.kinetic_J = 0.5 * m * rb.getLinearVelocity().length2() +
+                0.5 * (I.x() * w_local.x() * w_local.x() + I.y() * w_local.y() * w_local.y() +
+                       I.z() * w_local.z() * w_local.z());
+  e.potential_J = m * gravity * rb.getCenterOfMassPosition().z();
+  return e;
+}
 
 }  // namespace
 
@@ -88,6 +124,15 @@ struct HingeInfo {
   bool limited = false;
   double held_torque = 0.0;      // PD output held between PD samples
   double integral_torque = 0.0;  // ki * sum(e dt)
+  double last_rate = 0.0;        // joint rate after the last step, rad/s (for its work)
+};
+
+/// A belt contact point of the current step, kept to sum the belt drive's work after the solve.
+struct BeltPoint {
+  btManifoldPoint* point = nullptr;
+  BeltRows rows;
+  double speed_mps = 0.0;
+  double sign = 1.0;  // +1: the robot is the manifold's body 0
 };
 
 struct World::Impl {
@@ -133,7 +178,15 @@ struct World::Impl {
   std::vector<btVector3> triangle_normal;
   std::vector<std::array<bool, 3>> smooth_edge;
   std::vector<std::unique_ptr<btRigidBody>> loose_bodies;
-  std::vector<core::Pose> loose_X_BodyP;  // piece frame P in its Bullet body frame
+  std::vector<core::Pose> loose_X_BodyP;                   // piece frame P in its Bullet body frame
+  std::vector<std::unique_ptr<btRigidBody>> solid_bodies;  // static convex solids (rubble)
+
+  // The energy audit: belt points of this step, the actuators' work so far, the audit itself.
+  std::vector<BeltPoint> belt_points;
+  std::vector<BodyEnergy> body_energies;  // robot bodies, then loose pieces (reused per step)
+  double actuator_work = 0.0;
+  EnergyAudit audit;
+  BeltContactParams belt_params;
 
   std::array<double, 2> belt_speed = {0, 0};          // actual, m/s
   std::array<double, 2> belt_speed_command = {0, 0};  // commanded, m/s
@@ -150,6 +203,7 @@ struct World::Impl {
       for (auto& h : hinges) world->removeConstraint(h.hinge.get());
       for (auto& b : bodies) world->removeRigidBody(b.body.get());
       for (auto& b : loose_bodies) world->removeRigidBody(b.get());
+      for (auto& b : solid_bodies) world->removeRigidBody(b.get());
       if (terrain_body) world->removeRigidBody(terrain_body.get());
     }
   }
@@ -163,6 +217,8 @@ struct World::Impl {
   void fix_internal_edge(btManifoldPoint& cp, bool terrain_is_a) const;
   void collect_contacts();
   void check_divergence();
+  void update_energy();
+  std::string body_name(int index) const;
   void apply_joint_control();
   JointState joint_state(const HingeInfo& h) const;
   double hinge_angle(const HingeInfo& h) const { return kHingeSign * h.hinge->getHingeAngle(); }
@@ -181,10 +237,15 @@ void World::Impl::build(const terrain::TerrainMesh& terrain, const core::Pose& X
   info.m_numIterations = config.solver_iterations;
   info.m_erp = config.erp;
   info.m_splitImpulse = config.split_impulse ? 1 : 0;
+  // Bullet compares the signed distance (negative inside) with this threshold.
+  info.m_splitImpulsePenetrationThreshold = -config.split_impulse_threshold_m;
   info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_USE_2_FRICTION_DIRECTIONS |
                       SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
+  audit = EnergyAudit({config.energy_window_s, config.energy_tolerance_J});
+  belt_params = {config.slip_threshold_mps, config.cross_slip_friction_scale};
   build_terrain(terrain);
   build_robot(X_WR, q0);
+  update_energy();  // the start: the audit measures every gain from here
   pd_period_steps = std::max(
       1, static_cast<int>(std::lround(1.0 / (model.config.joint_pd.rate_hz * config.dt_s))));
 }
@@ -202,16 +263,30 @@ void World::Impl::build_terrain(const terrain::TerrainMesh& terrain) {
     terrain_min_z = std::min(terrain_min_z, v.z());
   }
   const auto n_vertices = terrain.vertices_W.size();
-  for (const auto& t : terrain.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      if (t[k] >= n_vertices) {
+  // Triangles of convex solids become convex shapes below, the rest the triangle mesh.
+  std::vector<bool> in_solid(terrain.triangles.size(), false);
+  for (const terrain::ConvexSolid& solid : terrain.convex_solids) {
+    if (static_cast<size_t>(solid.first_triangle) + solid.triangle_count >
+        terrain.triangles.size()) {
+      throw core::InputError("sim::World: a convex solid's triangles are out of range");
+    }
+    std::fill_n(in_solid.begin() + solid.first_triangle, solid.triangle_count, true);
+  }
+  for (size_t k = 0; k < terrain.triangles.size(); ++k) {
+    const auto& t = terrain.triangles[k];
+    for (int c = 0; c < 3; ++c) {
+      if (t[c] >= n_vertices) {
         throw core::InputError("sim::World: terrain triangle index out of range");
       }
-      terrain_indices.push_back(static_cast<int>(t[k]));
     }
+    if (in_solid[k]) continue;
+    for (int c = 0; c < 3; ++c) terrain_indices.push_back(static_cast<int>(t[c]));
+  }
+  if (terrain_indices.empty()) {
+    throw core::InputError("sim::World: the terrain has no triangles outside its convex solids");
   }
   terrain_array = std::make_unique<btTriangleIndexVertexArray>(
-      static_cast<int>(terrain.triangles.size()), terrain_indices.data(), 3 * sizeof(int),
+      static_cast<int>(terrain_indices.size() / 3), terrain_indices.data(), 3 * sizeof(int),
       static_cast<int>(n_vertices), terrain_vertices.data(), 3 * sizeof(btScalar));
   build_edge_info();
   terrain_shape = std::make_unique<btBvhTriangleMeshShape>(terrain_array.get(), true);
@@ -222,15 +297,45 @@ void World::Impl::build_terrain(const terrain::TerrainMesh& terrain) {
   terrain_body->setFriction(1.0);
   world->addRigidBody(terrain_body.get());
 
+  for (size_t k = 0; k < terrain.convex_solids.size(); ++k) {
+    const terrain::ConvexSolid& solid = terrain.convex_solids[k];
+    std::vector<core::Vec3> points;
+    for (uint32_t t = solid.first_triangle; t < solid.first_triangle + solid.triangle_count; ++t) {
+      for (uint32_t v : terrain.triangles[t]) points.push_back(terrain.vertices_W[v]);
+    }
+    core::Vec3 centroid = core::Vec3::Zero();
+    for (const auto& p : points) centroid += p;
+    centroid /= static_cast<double>(points.size());
+    auto hull = std::make_unique<btConvexHullShape>();
+    for (const auto& p : points) hull->addPoint(to_bt(p - centroid), false);
+    hull->recalcLocalAabb();
+    hull->optimizeConvexHull();
+    hull->initializePolyhedralFeatures();
+    hull->setMargin(config.collision_margin_m);
+    btRigidBody::btRigidBodyConstructionInfo sci(0.0, nullptr, hull.get());
+    auto body = std::make_unique<btRigidBody>(sci);
+    body->setWorldTransform(btTransform(btMatrix3x3::getIdentity(), to_bt(centroid)));
+    body->setUserIndex(static_cast<int>(k));
+    body->setUserIndex2(kTagSolid);
+    body->setFriction(1.0);
+    world->addRigidBody(body.get());
+    solid_bodies.push_back(std::move(body));
+    shapes.push_back(std::move(hull));
+  }
+
   for (size_t k = 0; k < terrain.loose_pieces.size(); ++k) {
     const auto& piece = terrain.loose_pieces[k];
     if (piece.vertices_P.size() < 4 || !(piece.mass_kg > 0)) {
       throw core::InputError("sim::World: loose piece " + std::to_string(k) +
                              " needs >= 4 vertices and a mass > 0");
     }
-    core::Vec3 centroid = core::Vec3::Zero();
-    for (const auto& v : piece.vertices_P) centroid += v;
-    centroid /= static_cast<double>(piece.vertices_P.size());
+    for (const auto& t : piece.triangles) {
+      if (*std::max_element(t.begin(), t.end()) >= piece.vertices_P.size()) {
+        throw core::InputError("sim::World: loose piece " + std::to_string(k) +
+                               ": triangle index out of range");
+      }
+    }
+    const core::Vec3 centroid = centre_of_mass(piece.vertices_P, piece.triangles);
     auto hull = std::make_unique<btConvexHullShape>();
     for (const auto& v : piece.vertices_P) hull->addPoint(to_bt(v - centroid), false);
     hull->recalcLocalAabb();
@@ -575,11 +680,12 @@ void World::Impl::prepare_contacts() {
                                   : nullptr;
       // Outward normal of the robot at the contact (pointing into the terrain).
       const btVector3 n_out = robot0 ? -cp.m_normalWorldOnB : cp.m_normalWorldOnB;
+      BeltContactInput contact;
       bool belt = false;
-      btVector3 axis_W(0, 0, 0);
       if (info != nullptr && info->belt >= 0) {
-        axis_W = rb->getWorldTransform().getBasis() * info->axis_P;
-        belt = std::abs(axis_W.dot(n_out)) < kSideFaceCos;
+        contact.axis_W = to_eigen(rb->getWorldTransform().getBasis() * info->axis_P);
+        contact.n_out_W = to_eigen(n_out);
+        belt = on_belt_surface(contact.axis_W, contact.n_out_W);
       }
       if (!belt) {
         cp.m_contactPointFlags &= ~BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
@@ -588,39 +694,22 @@ void World::Impl::prepare_contacts() {
         cp.m_combinedFriction = config.hull_friction;
         continue;
       }
-      // Belt direction t = axis x n_out: the belt surface at this point moves along t at the
-      // belt speed relative to the robot (DESIGN.md: a prototype measured this to work).
-      const btVector3 t = axis_W.cross(n_out).normalized();
-      // Without slip the belt surface rests on the ground, so the robot's rigid-body point
-      // there moves at -speed * t relative to the other body: that is the target velocity u.
-      const btVector3 u = -belt_speed[info->side] * t;
       const btVector3 p_robot = robot0 ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB();
       btVector3 v_rel = rb->getVelocityInLocalPoint(p_robot - rb->getCenterOfMassPosition());
       if (other != nullptr && !other->isStaticObject()) {
         v_rel -= other->getVelocityInLocalPoint(p_robot - other->getCenterOfMassPosition());
       }
-      const btVector3 v_t = v_rel - n_out * n_out.dot(v_rel);
-      const btVector3 slip = v_t - u;
-      btVector3 d1;
-      btVector3 d2;
-      const double slip_speed = slip.length();
-      const bool had = (cp.m_contactPointFlags & BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED) != 0;
-      // The previous mode is remembered in the length of direction 2 (scaled while sliding);
-      // hysteresis keeps points near the threshold from chattering between the modes.
-      const bool was_sliding = had && config.cross_slip_friction_scale < 0.99 &&
-                               cp.m_lateralFrictionDir2.length2() < 0.98;
-      const bool sliding = slip_speed > config.slip_threshold_mps ||
-                           (was_sliding && slip_speed > 0.5 * config.slip_threshold_mps);
-      if (sliding) {
-        // Sliding: resist along the slip with the full cone, and only a little across it, so
-        // the box cone of two independent rows approximates Coulomb's round one (skid steer).
-        d1 = slip / slip_speed;
-        d2 = n_out.cross(d1) * config.cross_slip_friction_scale;
-      } else {
-        d1 = t;
-        d2 = n_out.cross(t);
-      }
-      if (had) {
+      contact.v_rel_W = to_eigen(v_rel);
+      contact.belt_speed_mps = belt_speed[info->side];
+      contact.had_rows =
+          (cp.m_contactPointFlags & BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED) != 0;
+      // The previous mode is remembered in the length of row 2 (scaled while sliding).
+      contact.was_sliding =
+          config.cross_slip_friction_scale < 0.99 && cp.m_lateralFrictionDir2.length2() < 0.98;
+      const BeltRows rows = belt_rows(contact, belt_params);
+      const btVector3 d1 = to_bt(rows.row1_W);
+      const btVector3 d2 = to_bt(rows.row2_W);
+      if (contact.had_rows) {
         // Warm start: carry the friction impulse of the last step over to the new directions
         // (a row with direction D and impulse L applies L * D).
         const btVector3 impulse = cp.m_appliedImpulseLateral1 * cp.m_lateralFrictionDir1 +
@@ -633,12 +722,42 @@ void World::Impl::prepare_contacts() {
       }
       cp.m_lateralFrictionDir1 = d1;
       cp.m_lateralFrictionDir2 = d2;
+      const btVector3 u = to_bt(rows.target_velocity_W);
       cp.m_contactMotion1 = sign * u.dot(d1);
       cp.m_contactMotion2 = sign * u.dot(d2);
       cp.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
       cp.m_combinedFriction = config.belt_friction;
+      belt_points.push_back({&cp, rows, contact.belt_speed_mps, sign});
     }
   }
+}
+
+void World::Impl::update_energy() {
+  // Work of this step: the belt drive at every belt point (from the friction impulses the
+  // solver applied), and each joint's torque times its mean rate over the step.
+  for (const BeltPoint& b : belt_points) {
+    const btManifoldPoint& cp = *b.point;
+    const btVector3 impulse_on_robot =
+        b.sign * (cp.m_appliedImpulseLateral1 * cp.m_lateralFrictionDir1 +
+                  cp.m_appliedImpulseLateral2 * cp.m_lateralFrictionDir2);
+    actuator_work += belt_drive_power(b.rows, b.speed_mps, to_eigen(impulse_on_robot));
+  }
+  belt_points.clear();
+  for (HingeInfo& h : hinges) {
+    const JointState s = joint_state(h);
+    actuator_work += s.torque_Nm * 0.5 * (h.last_rate + s.velocity_radps) * config.dt_s;
+    h.last_rate = s.velocity_radps;
+  }
+  body_energies.clear();
+  for (const BodyInfo& b : bodies)
+    body_energies.push_back(body_energy(*b.body, config.gravity_mps2));
+  for (const auto& b : loose_bodies) body_energies.push_back(body_energy(*b, config.gravity_mps2));
+  audit.add(time, body_energies, actuator_work);
+}
+
+std::string World::Impl::body_name(int index) const {
+  if (index < static_cast<int>(bodies.size())) return model.links[bodies[index].root_link].name;
+  return "loose piece " + std::to_string(index - static_cast<int>(bodies.size()));
 }
 
 void World::Impl::collect_contacts() {
@@ -666,7 +785,7 @@ void World::Impl::collect_contacts() {
         c.flipper = info.flipper;
         if (info.belt >= 0) {
           btVector3 axis_W = body.body->getWorldTransform().getBasis() * info.axis_P;
-          bool side = std::abs(axis_W.dot(n_out)) >= kSideFaceCos;
+          const bool side = !on_belt_surface(to_eigen(axis_W), to_eigen(n_out));
           if (info.main_belt) {
             c.part = side ? RobotPart::kHull : RobotPart::kMainBelt;
           } else {
@@ -829,6 +948,7 @@ void World::step() {
   ++w.steps;
   w.time = static_cast<double>(w.steps) * w.config.dt_s;
   w.check_divergence();
+  w.update_energy();
   w.collect_contacts();
 }
 
@@ -898,6 +1018,21 @@ std::vector<core::Pose> World::loose_piece_poses_W() const {
 const std::vector<Contact>& World::contacts() const { return impl_->contacts; }
 std::array<double, 2> World::belt_speeds() const { return impl_->belt_speed; }
 double World::robot_mass_kg() const { return impl_->mass; }
+const EnergyAudit& World::energy_audit() const { return impl_->audit; }
+
+std::string World::describe(const EnergyInjection& injection) const {
+  char head[160];
+  std::snprintf(head, sizeof(head),
+                "t = %.3f s: %.1f J of energy beyond the actuators' work within %.3f s",
+                injection.peak_s, injection.injection_J, injection.peak_s - injection.reference_s);
+  std::string text = head;
+  const size_t shown = std::min<size_t>(injection.bodies.size(), 3);
+  for (size_t i = 0; i < shown; ++i)
+    text += (i == 0 ? " (gained most: " : ", ") + impl_->body_name(injection.bodies[i]);
+  if (shown > 0) text += ")";
+  return text;
+}
+
 bool World::diverged() const { return impl_->diverged; }
 const std::string& World::divergence_reason() const { return impl_->divergence_reason; }
 

@@ -15,6 +15,7 @@
 #include "core/frames.hpp"
 #include "core/robot_part.hpp"
 #include "robot/robot_model.hpp"
+#include "sim/energy_audit.hpp"
 #include "sim/physics_config.hpp"
 #include "terrain/terrain_mesh.hpp"
 
@@ -110,6 +111,13 @@ class World {
   std::array<double, 2> belt_speeds() const;
   /// Total mass of the robot, kg.
   double robot_mass_kg() const;
+
+  /// The physics plausibility audit, updated every step: the robot's and the debris'
+  /// mechanical energy against the work of the flipper joints and the belt drive.
+  const EnergyAudit& energy_audit() const;
+  /// One injection in words: when, how much beyond the actuators' work, over what time, and
+  /// which bodies gained the energy ("t = 10.80 s: 152 J ... (flipper_rb +90 J, ...)").
+  std::string describe(const EnergyInjection& injection) const;
 
   bool diverged() const;
   /// Why the world diverged ("" if it did not).

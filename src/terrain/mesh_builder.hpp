@@ -33,7 +33,8 @@ void add_vertical_prism(TerrainMesh& mesh, std::span<const core::Vec2> polygon_W
 void add_heightfield(TerrainMesh& mesh, std::span<const double> xs, std::span<const double> ys,
                      std::span<const double> heights, double bottom_z);
 
-/// Appends every vertex and triangle of `other`, moved by X_WO (loose pieces are not copied).
+/// Appends every vertex, triangle and convex solid of `other`, moved by X_WO (loose pieces are
+/// not copied).
 void append_mesh(TerrainMesh& mesh, const TerrainMesh& other, const core::Pose& X_WO);
 
 /// Twice the area of triangle t (0 for a degenerate one).

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -190,7 +191,32 @@ TEST(PaperExperiments, StairsDrivingPitchNear45Deg) {
   expect_stairs_driving_pitch(oracle("stairs"));
 }
 TEST(PaperExperiments, ObliqueStepClimbed) { expect_oblique_climbed(oracle("oblique")); }
-TEST(PaperExperiments, ObliqueStepRightFrontFirst) { expect_right_front_first(oracle("oblique")); }
+// The order is judged over the 20 perturbed trials of paper_robustness.yaml, not one seed: it
+// is an emergent outcome of timing that tips on millimetres of map roughness or a few degrees
+// of heading (src/sensors/README.md), so one trial passes or fails by luck. Measured: 17 of 20
+// with the first slice's chassis, 19 of 20 with the issue-17 chassis; the rule (issue 19's
+// decision) is at least 15 of 20.
+TEST(PaperExperiments, ObliqueStepRightFrontFirstInMostPerturbedTrials) {
+  const fs::path file = fs::path(CRAWLBENCH_SOURCE_DIR) / "configs/suites/paper_robustness.yaml";
+  const SuiteSpec suite = read_suite_file(file);
+  TrialSelection selection;
+  selection.filter = "oblique";
+  const std::vector<TrialRef> refs = expand_trials(suite, selection);
+  ASSERT_EQ(refs.size(), 20u);
+  const SimulationRunner runner(suite.file.parent_path());
+  int in_order = 0;
+  for (const TrialRef& ref : refs) {
+    const TrialResult r = runner.run(make_trial(suite, ref), TrialContext{});
+    const auto& rise = r.metrics.flipper_first_rise_s;
+    const bool ok = r.outcome == Outcome::kSuccess && rise[2] && rise[0] && *rise[2] < *rise[0];
+    in_order += ok;
+    std::printf("oblique #%zu: %s, RF %s, LF %s\n", static_cast<size_t>(ref.index),
+                to_string(r.outcome), rise[2] ? std::to_string(*rise[2]).c_str() : "-",
+                rise[0] ? std::to_string(*rise[0]).c_str() : "-");
+  }
+  std::printf("RF then LF on the ascent in %d of 20\n", in_order);
+  EXPECT_GE(in_order, 15);
+}
 
 // ---- lidar_accumulated (configs/suites/paper_lidar.yaml: OS0-64 on a 0.19 m mast, 10 s of
 // scans fused with ideal odometry). Each step test checks the climb and the traversing mode

@@ -4,3 +4,5 @@ crawlbench_test(climb_test SOURCES climb_test.cpp DEPS crawlbench::sim LABEL int
 crawlbench_test(determinism_test SOURCES determinism_test.cpp DEPS crawlbench::sim Threads::Threads LABEL integration)
 crawlbench_test(convergence_study_test SOURCES convergence_study_test.cpp DEPS crawlbench::sim LABEL slow)
 crawlbench_test(physics_config_test SOURCES physics_config_test.cpp DEPS crawlbench::sim LABEL unit)
+crawlbench_test(energy_audit_test SOURCES energy_audit_test.cpp DEPS crawlbench::sim LABEL integration)
+crawlbench_test(belt_contact_test SOURCES belt_contact_test.cpp DEPS crawlbench::sim LABEL unit)

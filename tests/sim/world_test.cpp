@@ -118,16 +118,30 @@ TEST(World, FlipperAnglesRaiseTipsAndReadBack) {
   const core::Vec3 lidar = X[model.lidar_link].translation() - world.X_WR().translation();
   EXPECT_NEAR(lidar.z(), 0.15, 1e-3);
   // Targets beyond the joint limit are clamped to +-70 deg, also when pushing a rear tip down
-  // into the ground lifts that corner of the robot (within the 100 N m effort limit).
+  // into the ground lifts that corner of the robot, and the motor pushes within its 100 N m
+  // effort limit. Lifting the corner takes a push of more than 10 N m; once the robot has
+  // rolled on to its right side (stable on the right belts and LB's tip) LB's torque also
+  // carries the friction at its tip, so it is checked while it lifts.
   world.set_flipper_targets({2.0, -2.0, 0.0, 0.0});
-  world.advance(2.0);
+  double hardest_push_Nm = 0.0, largest_torque_Nm = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    world.step();
+    const double tau = world.flipper_states()[1].torque_Nm;
+    hardest_push_Nm = std::min(hardest_push_Nm, tau);
+    largest_torque_Nm = std::max(largest_torque_Nm, std::abs(tau));
+  }
   const auto held = world.flipper_states();
-  std::printf("LF at +limit %.4f rad; LB pushing down %.4f rad with %.1f N m\n", held[0].angle_rad,
-              held[1].angle_rad, held[1].torque_Nm);
+  const int lb_link = model.joints[model.flipper_joints[1]].child_link;
+  const double lb_joint_rise = world.link_poses_W()[lb_link].translation().z() - 0.082;
+  std::printf(
+      "LF at +limit %.4f rad; LB pushing down %.4f rad, hardest push %.1f N m, LB joint "
+      "%.3f m above the ground\n",
+      held[0].angle_rad, held[1].angle_rad, hardest_push_Nm, lb_joint_rise);
   EXPECT_NEAR(held[0].angle_rad, core::deg_to_rad(70), 0.02);
   EXPECT_NEAR(held[1].angle_rad, core::deg_to_rad(-70), 0.02);
-  EXPECT_LT(held[1].torque_Nm, -10.0);
-  EXPECT_GT(held[1].torque_Nm, -100.0 - 1.0);
+  EXPECT_GT(lb_joint_rise, 0.15);  // the corner is lifted
+  EXPECT_LT(hardest_push_Nm, -10.0);
+  EXPECT_LT(largest_torque_Nm, 100.0 + 1.0);
 }
 
 TEST(World, FlipperStepResponse) {
