@@ -1,4 +1,21 @@
 # The paper's crawler (Kanazawa, Sato, Morita 2025): what the URDF cannot say.
+#
+# Its geometry (crawler.urdf, written by generate_crawler.py; why each dimension):
+# - body tracks: pulley axes 0.45 m apart (l_b), pulley radius 0.082 m (r_p), 0.10 m wide
+#   either side of a 0.24 m gap, 15 kg each: the paper's Table 1 and its crawler_gazebo robot;
+# - flippers: 0.29 m joint axis to tip axis (l_f), 0.06 m wide, radius r_p along their whole
+#   length (so Eq. 1's cylinder model of a flipper is exact), 3 kg each, joints at
+#   x = +-0.225, y = +-0.23 m: Table 1;
+# - belt side edges chamfered 45 deg by 0.012 m: debris beside a belt meets a slope that lifts
+#   the belt on to it or slides it aside instead of a square edge that hooks it (on rubble the
+#   first slice's flippers caught pieces on their side plates for 5-17 s);
+# - chassis between the tracks (5 kg): its bottom 0.068 m above flat ground (the first slice's
+#   box reached down to 0.034 m and its vertical front snagged on 3 cm debris in 23 of 32
+#   stuck rubble trials), bevelled at 24 deg from x = +-0.15 m up to the ends at x = +-0.25 m,
+#   0.03 m above the axles: what passes under the pulleys passes under the chassis, taller
+#   debris between the tracks meets a slope the robot rides up, not a wall below the axle.
+#   Its top stays at 0.09 m above the axles, the LiDAR 0.06 m above it (0.15 m): the sensor
+#   sees what it saw before.
 kind: robot
 urdf: crawler.urdf          # relative to this file
 
