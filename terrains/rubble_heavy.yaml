@@ -1,4 +1,5 @@
-# A collapsed-structure pile: dense, large, tilted pieces that stack.
+# A collapsed-structure pile: dense, large pieces of concrete that stack, resting wedged on each
+# other at up to 30 deg; most are heavier than 10 kg (static), about one in seven is loose.
 kind: terrain
 description: "heavy rubble: 55% cover, large tilted pieces"
 type: rubble

@@ -1,4 +1,5 @@
-# Scattered small debris.
+# Scattered small debris of concrete (the default 2400 kg/m^3): the pieces weigh a few kg, below
+# the default loose_max_mass_kg of 10, so (nearly) all of it is loose and gets pushed aside.
 kind: terrain
 description: "light rubble: 15% cover, small pieces"
 type: rubble

@@ -1,3 +1,5 @@
+# Medium rubble of concrete (the default 2400 kg/m^3): about three quarters of the pieces weigh at
+# most 10 kg (the default loose_max_mass_kg) and are loose, the larger ones are static.
 kind: terrain
 description: "medium rubble: 30% cover"
 type: rubble

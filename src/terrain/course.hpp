@@ -37,7 +37,21 @@ Piece make_flat_piece(const FlatSpec& spec);
 Piece make_slope_piece(const SlopeSpec& spec);
 Piece make_step_piece(const StepSpec& spec);
 Piece make_stairs_piece(const StairsSpec& spec);
-Piece make_rubble_piece(const RubbleSpec& spec, core::Rng& rng);
+/// What the rubble generator did: pieces by how they came to rest, and draws rejected.
+struct RubbleStats {
+  int pieces = 0;             ///< placed
+  int loose = 0;              ///< of them loose
+  int flat_on_ground = 0;     ///< lying on a face on the ground
+  int on_one_piece = 0;       ///< settled on one earlier piece alone
+  int wedged = 0;             ///< settled on several supports (pieces, the ground)
+  int attempts = 0;           ///< draws
+  int rejected_unstable = 0;  ///< no stable pose found
+  int rejected_on_loose = 0;  ///< a static piece that landed on a loose one
+  int rejected_outside = 0;   ///< not inside the field
+  int settled = 0;            ///< draws that landed on earlier pieces and were settled
+  long drops = 0;             ///< drops computed (settling tries one per tilt)
+};
+Piece make_rubble_piece(const RubbleSpec& spec, core::Rng& rng, RubbleStats* stats = nullptr);
 Piece make_stepfield_piece(const StepfieldSpec& spec, core::Rng& rng);
 Piece make_crossing_ramps_piece(const CrossingRampsSpec& spec);
 Piece make_gap_piece(const GapSpec& spec);

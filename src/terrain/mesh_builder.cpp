@@ -108,8 +108,7 @@ void append_mesh(TerrainMesh& mesh, const TerrainMesh& other, const core::Pose& 
   const uint32_t offset = static_cast<uint32_t>(mesh.vertices_W.size());
   const uint32_t triangle_offset = static_cast<uint32_t>(mesh.triangles.size());
   for (const ConvexSolid& solid : other.convex_solids) {
-    mesh.convex_solids.push_back(
-        {solid.first_triangle + triangle_offset, solid.triangle_count});
+    mesh.convex_solids.push_back({solid.first_triangle + triangle_offset, solid.triangle_count});
   }
   for (const Vec3& p : other.vertices_W) mesh.vertices_W.push_back(X_WO * p);
   for (const auto& t : other.triangles) {

@@ -39,7 +39,7 @@ struct TerrainMesh {
   /// Static pieces that are convex solids (rubble), as ranges of `triangles`; the rest of the
   /// mesh (ground, steps, fields) is collided triangle by triangle.
   std::vector<ConvexSolid> convex_solids;
-  std::string description;                         ///< what it is, for logs and reports
+  std::string description;  ///< what it is, for logs and reports
   /// Where the course ends along +x in W, metres: the features lie in x in [0, course_length_m]
   /// and flat ground at the exit level follows for at least 3 m. Set by the generators.
   double course_length_m = 0.0;

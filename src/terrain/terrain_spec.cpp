@@ -116,8 +116,8 @@ RubbleSpec read_rubble(const ConfigNode& n) {
   n.read("slab_weight", s.slab_weight, Range::non_negative());
   n.read("prism_weight", s.prism_weight, Range::non_negative());
   n.read("pipe_weight", s.pipe_weight, Range::non_negative());
-  n.read("loose_fraction", s.loose_fraction, Range::closed(0, 1));
   n.read("material_density_kg_m3", s.material_density_kg_m3, Range::positive());
+  n.read("loose_max_mass_kg", s.loose_max_mass_kg, Range::closed(0, 1000));
   n.read("max_pieces", s.max_pieces, Range::at_least(1));
   read_width(n, s.width_m);
   if (s.size_max_m < s.size_min_m) n.error_at("size_max_m", "must be >= size_min_m");

@@ -67,28 +67,41 @@ struct StairsSpec {
   double width_m = 4.0;              ///< course width, m, > 0
 };
 
-/// Debris of a disaster site: boxes, slabs, prisms and pipes with random sizes, yaw and tilt,
-/// each dropped straight down until it rests on the ground or on earlier pieces.
+/// Debris of a disaster site: boxes, slabs, prisms and pipes with random sizes and yaw, laid
+/// out as they could lie: each piece is turned on to one of its faces on which it can stand and
+/// dropped straight down; on the ground it lies flat on that face, on earlier pieces it settles
+/// (tilts, at most tilt_max) into a stable resting pose: lying on a face or wedged on several
+/// supports, its centre of mass over the hull of its contacts. Draws that find no such pose are
+/// drawn again. Light pieces are loose rigid bodies, heavy ones static; no static piece rests on
+/// a loose one.
 struct RubbleSpec {
   double distance_m = 1.0;     ///< start to the rubble field, m, >= 0
   double length_m = 4.0;       ///< field length along x, m, > 0
   double field_width_m = 3.0;  ///< field width across y, m, in (0, width]
   double density = 0.3;        ///< fraction of the field area covered seen from above, (0, 0.9]
   double size_min_m = 0.10;    ///< smallest footprint edge, m, > 0
-  double size_max_m = 0.40;    ///< largest footprint edge, m, >= size_min
+  double size_max_m = 0.40;    ///< largest footprint edge, m, >= size_min, < field length/width
   double height_min_m = 0.03;  ///< smallest thickness (pipe diameter), m, > 0
-  double height_max_m = 0.15;  ///< largest thickness, m, >= height_min
-  double tilt_max_rad = 0.35;  ///< key tilt_max_deg, largest roll/pitch of a piece, [0, 60] deg
-  double box_weight = 1.0;     ///< relative frequency of boxes, >= 0
-  double slab_weight = 1.0;    ///< of slabs (thin and wide), >= 0
-  double prism_weight = 1.0;   ///< of triangular prisms, >= 0 (the weights must not all be 0)
-  double pipe_weight = 1.0;    ///< of pipes (12-sided cylinders lying down), >= 0
-  /// share of the covered area made of loose (movable) pieces, in [0, 1]; they are dropped
-  /// after the static ones, so a static piece never rests on a loose one
-  double loose_fraction = 0.0;
-  double material_density_kg_m3 = 700.0;  ///< mass density of loose pieces, kg/m^3, > 0
-  int max_pieces = 5000;                  ///< safety cap on the number of pieces, >= 1
-  double width_m = 4.0;                   ///< course width, m, > 0
+  double height_max_m = 0.15;  ///< largest thickness, m, >= height_min; a piece is laid on a
+                               ///< face it is at most this thick across (or its own thickness)
+  /// key tilt_max_deg, the largest tilt (angle of its bottom face to the horizontal) at which a
+  /// piece may rest on earlier pieces, in [0, 60] deg; pieces on the ground lie flat
+  double tilt_max_rad = 0.35;
+  double box_weight = 1.0;    ///< relative frequency of boxes, >= 0
+  double slab_weight = 1.0;   ///< of slabs (thin and wide), >= 0
+  double prism_weight = 1.0;  ///< of triangular prisms, >= 0 (the weights must not all be 0)
+  double pipe_weight = 1.0;   ///< of pipes (12-sided cylinders lying down), >= 0
+  /// mass density of every piece (mass = density x volume), kg/m^3, > 0: concrete ~2400,
+  /// brick ~1900, wood ~600
+  double material_density_kg_m3 = 2400.0;
+  /// pieces of at most this mass are loose (rigid bodies the simulation moves), heavier ones
+  /// static (part of the terrain mesh), kg, in [0, 1000]; 0: every piece static. Why 10 kg: the
+  /// robot (47 kg, belt mu ~0.8) pushes with up to ~370 N, and a 10 kg concrete piece on rubble
+  /// (mu ~0.8) slides at ~80 N, so such a piece is pushed aside rather than climbed; heavier
+  /// pieces behave as part of the pile
+  double loose_max_mass_kg = 10.0;
+  int max_pieces = 5000;  ///< safety cap on the number of pieces, >= 1 (draws: 20 x this)
+  double width_m = 4.0;   ///< course width, m, > 0
 };
 
 /// NIST-style symmetric stepfield: square posts of one unit width with integer unit heights.

@@ -66,6 +66,12 @@ TEST(TerrainSpec, RejectsBadValuesWithKeyPath) {
   EXPECT_NE(error_of("type: rubble\ndensity: 1.5\n").find("density"), std::string::npos);
   EXPECT_NE(error_of("type: rubble\nsize_min_m: 0.3\nsize_max_m: 0.2\n").find("size_max_m"),
             std::string::npos);
+  EXPECT_NE(error_of("type: rubble\nloose_max_mass_kg: 1001\n").find("loose_max_mass_kg"),
+            std::string::npos);
+  EXPECT_NE(error_of("type: rubble\nloose_fraction: 0.3\n").find("unknown key"), std::string::npos);
+  const auto rubble = std::get<RubbleSpec>(read("type: rubble\nloose_max_mass_kg: 0\n"));
+  EXPECT_EQ(rubble.loose_max_mass_kg, 0.0);
+  EXPECT_EQ(rubble.material_density_kg_m3, 2400.0);
   EXPECT_NE(error_of("type: mesh\nfile: nowhere.stl\n").find("nowhere.stl"), std::string::npos);
   EXPECT_NE(error_of("type: mesh\nfile: nowhere.stl\npose: []\n").find("pose"), std::string::npos);
   EXPECT_NE(error_of("type: stairs\nnosing_m: 0.4\n").find("nosing_m"), std::string::npos);
