@@ -1,5 +1,6 @@
 #include "harness/simulation_runner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -275,8 +276,13 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
     }
   }
   const sensors::Lidar lidar(setup.lidar, X_RL);
-  std::unique_ptr<sensors::MapSource> map_source = sensors::make_map_source(
-      setup.map_source, lidar, [&oracle](double x, double y) { return oracle.height_at(x, y); });
+  // The oracle sees the loose debris where the simulation has moved it (set every tick).
+  terrain::DebrisHeights debris(mesh.loose_pieces);
+  std::unique_ptr<sensors::MapSource> map_source =
+      sensors::make_map_source(setup.map_source, lidar, [&oracle, &debris](double x, double y) {
+        const double h = oracle.height_at(x, y);
+        return debris.empty() ? h : std::max(h, debris.height_at(x, y));
+      });
   sensors::Imu imu(setup.imu, imu_rng);
 
   std::unique_ptr<control::CommandSource> command = control::make_command_source(setup.command);
@@ -327,12 +333,14 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
       // One control tick (§4.1): sensors, map source, controller, command.
       const double t = world.time_s();
       const core::Pose X_WR = world.X_WR();
+      const std::vector<core::Pose> pieces =
+          debris.empty() ? std::vector<core::Pose>{} : world.loose_piece_poses_W();
+      debris.set_poses(pieces);
       if (scene) {
         world.link_poses_W(X_WL);
         for (size_t i = 0; i < scene_links.size(); ++i) {
           scene->set_robot_link_pose(static_cast<int>(i), X_WL[scene_links[i]]);
         }
-        const std::vector<core::Pose> pieces = world.loose_piece_poses_W();
         for (size_t i = 0; i < pieces.size(); ++i)
           scene->set_debris_pose(static_cast<int>(i), pieces[i]);
         scene->commit();

@@ -4,6 +4,7 @@
 // SOLVER_ENABLE_FRICTION_DIRECTION_CACHING (DESIGN.md, "Belts in Bullet").
 #include "sim/world.hpp"
 
+#include <BulletCollision/CollisionDispatch/btSimulationIslandManager.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <Eigen/Eigenvalues>
@@ -135,12 +136,49 @@ struct BeltPoint {
   double sign = 1.0;  // +1: the robot is the manifold's body 0
 };
 
+/// Simulation islands joined by touching contacts only. Bullet's own manager joins every pair
+/// whose broadphase boxes overlap, and the broadphase pads them by 5 cm: on a rubble field the
+/// loose pieces then chain into one island with the robot, which never sleeps, so no piece
+/// could sleep either (light rubble ran at 0.44x real time, 9x slower than with static pieces).
+/// A piece that only lies near another, or near the robot, is not moved by it.
+class ContactIslandManager final : public btSimulationIslandManager {
+ public:
+  void updateActivationState(btCollisionWorld* world, btDispatcher* dispatcher) override {
+    // Tags as Bullet's manager sets them (STATIC_SIMULATION_ISLAND_OPTIMIZATION): one per
+    // dynamic object, in the order of the collision object array.
+    int index = 0;
+    btCollisionObjectArray& objects = world->getCollisionObjectArray();
+    for (int i = 0; i < objects.size(); ++i) {
+      btCollisionObject* object = objects[i];
+      if (!object->isStaticOrKinematicObject()) object->setIslandTag(index++);
+      object->setCompanionId(-1);
+      object->setHitFraction(btScalar(1.0));
+    }
+    initUnionFind(index);
+    for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
+      const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+      if (manifold->getNumContacts() == 0) continue;
+      const btCollisionObject* a = manifold->getBody0();
+      const btCollisionObject* b = manifold->getBody1();
+      if (a->mergesSimulationIslands() && b->mergesSimulationIslands()) {
+        getUnionFind().unite(a->getIslandTag(), b->getIslandTag());
+      }
+    }
+  }
+};
+
 struct World::Impl {
   class DynamicsWorld final : public btDiscreteDynamicsWorld {
    public:
     DynamicsWorld(btDispatcher* d, btBroadphaseInterface* b, btConstraintSolver* s,
                   btCollisionConfiguration* c, Impl* owner)
-        : btDiscreteDynamicsWorld(d, b, s, c), owner_(owner) {}
+        : btDiscreteDynamicsWorld(d, b, s, c), owner_(owner) {
+      // The base class allocates its manager so and frees it so in its destructor.
+      m_islandManager->~btSimulationIslandManager();
+      btAlignedFree(m_islandManager);
+      m_islandManager =
+          new (btAlignedAlloc(sizeof(ContactIslandManager), 16)) ContactIslandManager();
+    }
     void solveConstraints(btContactSolverInfo& info) override {
       if (owner_->config.belt_model) owner_->prepare_contacts();
       btDiscreteDynamicsWorld::solveConstraints(info);

@@ -148,4 +148,53 @@ double HeightOracle::height_at(double x, double y) const {
   return best;
 }
 
+DebrisHeights::DebrisHeights(const std::vector<LoosePiece>& pieces) {
+  for (const LoosePiece& p : pieces) {
+    Piece piece;
+    piece.vertices_P = p.vertices_P;
+    piece.triangles = p.triangles;
+    pieces_.push_back(std::move(piece));
+  }
+  std::vector<core::Pose> start;
+  for (const LoosePiece& p : pieces) start.push_back(p.X_WP);
+  set_poses(start);
+}
+
+void DebrisHeights::set_poses(const std::vector<core::Pose>& X_WP) {
+  for (size_t k = 0; k < pieces_.size() && k < X_WP.size(); ++k) {
+    Piece& piece = pieces_[k];
+    piece.vertices_W.resize(piece.vertices_P.size());
+    piece.x0 = piece.y0 = std::numeric_limits<double>::infinity();
+    piece.x1 = piece.y1 = -std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < piece.vertices_P.size(); ++i) {
+      const core::Vec3 v = X_WP[k] * piece.vertices_P[i];
+      piece.vertices_W[i] = v;
+      piece.x0 = std::min(piece.x0, v.x());
+      piece.x1 = std::max(piece.x1, v.x());
+      piece.y0 = std::min(piece.y0, v.y());
+      piece.y1 = std::max(piece.y1, v.y());
+    }
+  }
+}
+
+double DebrisHeights::height_at(double x, double y) const {
+  double best = -std::numeric_limits<double>::infinity();
+  for (const Piece& piece : pieces_) {
+    if (x < piece.x0 || x > piece.x1 || y < piece.y0 || y > piece.y1) continue;
+    for (const auto& t : piece.triangles) {
+      const core::Vec3& a = piece.vertices_W[t[0]];
+      const core::Vec3& b = piece.vertices_W[t[1]];
+      const core::Vec3& c = piece.vertices_W[t[2]];
+      const double area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+      if (area < 1e-12) continue;  // facing down or vertical: not a top surface
+      const double l0 = ((b.x() - x) * (c.y() - y) - (b.y() - y) * (c.x() - x)) / area;
+      const double l1 = ((c.x() - x) * (a.y() - y) - (c.y() - y) * (a.x() - x)) / area;
+      const double l2 = 1.0 - l0 - l1;
+      if (l0 < -1e-9 || l1 < -1e-9 || l2 < -1e-9) continue;
+      best = std::max(best, l0 * a.z() + l1 * b.z() + l2 * c.z());
+    }
+  }
+  return best;
+}
+
 }  // namespace crawlbench::terrain

@@ -3,6 +3,7 @@
 /// (x, y) in W, as a ray cast straight down from above would find it. Used by the oracle map
 /// source and the metrics, which ask thousands of points per control tick.
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -14,7 +15,7 @@ namespace crawlbench::terrain {
 /// Triangles are sorted into a uniform x-y grid of buckets; a query visits one bucket and
 /// tests each triangle there (point in the triangle's x-y projection, then its plane's z).
 /// Vertical triangles (no x-y area) never give a height. Loose pieces are not included (they
-/// move). Thread-safe for concurrent queries.
+/// move: DebrisHeights below). Thread-safe for concurrent queries.
 class HeightOracle {
  public:
   /// `cell_m` is the bucket size in metres; 0 picks one from the mesh's triangle density.
@@ -51,6 +52,29 @@ class HeightOracle {
   double inv_cell_ = 1.0;
   int nx_ = 0;
   int ny_ = 0;
+};
+
+/// The same query for the loose pieces of a terrain at their current poses (they move, so the
+/// oracle map source sees them where the simulation has put them): the highest top surface of
+/// any piece over (x, y), -infinity where there is none. set_poses() before querying; each
+/// piece is convex, so its top over (x, y) is the highest of its upward facets there.
+class DebrisHeights {
+ public:
+  explicit DebrisHeights(const std::vector<LoosePiece>& pieces);
+
+  /// X_WP of every piece, in the order of the terrain's loose_pieces.
+  void set_poses(const std::vector<core::Pose>& X_WP);
+  double height_at(double x, double y) const;
+  bool empty() const { return pieces_.empty(); }
+
+ private:
+  struct Piece {
+    std::vector<core::Vec3> vertices_P;
+    std::vector<std::array<uint32_t, 3>> triangles;
+    std::vector<core::Vec3> vertices_W;  // at the last set_poses()
+    double x0 = 0, x1 = -1, y0 = 0, y1 = -1;
+  };
+  std::vector<Piece> pieces_;
 };
 
 }  // namespace crawlbench::terrain

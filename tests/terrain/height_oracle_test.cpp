@@ -83,5 +83,25 @@ TEST(HeightOracle, BucketSizeDoesNotChangeAnswers) {
   }
 }
 
+TEST(DebrisHeights, SeesEachLoosePieceWhereItIsNow) {
+  // A 0.2 x 0.2 x 0.1 m box as a loose piece, its frame at its centre.
+  TerrainMesh box;
+  add_box(box, Vec3(-0.1, -0.1, -0.05), Vec3(0.1, 0.1, 0.05));
+  LoosePiece piece;
+  piece.vertices_P = box.vertices_W;
+  piece.triangles = box.triangles;
+  piece.X_WP = core::make_pose(Vec3(1.0, 0.0, 0.05), 0, 0, 0);
+  DebrisHeights debris({piece});
+  EXPECT_NEAR(debris.height_at(1.0, 0.0), 0.10, 1e-12);
+  EXPECT_NEAR(debris.height_at(1.09, 0.09), 0.10, 1e-12);
+  EXPECT_EQ(debris.height_at(1.2, 0.0), -std::numeric_limits<double>::infinity());
+  // Pushed 0.5 m along y and tipped 90 deg about x: now 0.2 m tall there, gone from before.
+  debris.set_poses({core::make_pose(Vec3(1.0, 0.5, 0.1), core::kPi / 2, 0, 0)});
+  EXPECT_NEAR(debris.height_at(1.0, 0.5), 0.20, 1e-12);
+  EXPECT_NEAR(debris.height_at(1.0, 0.54), 0.20, 1e-12);
+  EXPECT_EQ(debris.height_at(1.0, 0.56), -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(debris.height_at(1.0, 0.0), -std::numeric_limits<double>::infinity());
+}
+
 }  // namespace
 }  // namespace crawlbench::terrain
