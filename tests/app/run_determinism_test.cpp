@@ -61,6 +61,13 @@ scenarios:
   - name: step
     terrain: {type: step, height_m: 0.1, distance_m: 0.3, length_m: 1.0}
     trials: 1
+  # Wood debris, every piece loose: pushed, tipped and put to sleep by the solver.
+  - name: loose_rubble
+    terrain: {type: rubble, distance_m: 0.7, length_m: 1.0, field_width_m: 1.0, density: 0.3,
+              size_min_m: 0.08, size_max_m: 0.2, height_min_m: 0.02, height_max_m: 0.06,
+              material_density_kg_m3: 600}
+    success: {goal: {x_min_m: 1.5}, time_limit_s: 5}
+    trials: 2
 )";
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -76,7 +83,7 @@ scenarios:
   std::vector<nlohmann::json> reference() {
     if (run("-j 1", "j1") != 0) return {};
     std::vector<nlohmann::json> j1 = records(dir_ / "j1");
-    EXPECT_EQ(j1.size(), 4u);
+    EXPECT_EQ(j1.size(), 6u);
     for (const nlohmann::json& r : j1) {
       EXPECT_NE(r["outcome"], "error") << r.dump();
       EXPECT_GT(r["metrics"]["steps"].get<int>(), 100) << "the physics ran";
@@ -87,7 +94,7 @@ scenarios:
 
 TEST_F(RunDeterminism, ThreadsAndShardsGiveIdenticalRecords) {
   const std::vector<nlohmann::json> j1 = reference();
-  ASSERT_EQ(j1.size(), 4u);
+  ASSERT_EQ(j1.size(), 6u);
   ASSERT_EQ(run("-j 2", "j2"), 0);
   ASSERT_EQ(run("-j 1 --shard 0/2", "s0"), 0);
   ASSERT_EQ(run("-j 1 --shard 1/2", "s1"), 0);
@@ -102,7 +109,7 @@ TEST_F(RunDeterminism, ThreadsAndShardsGiveIdenticalRecords) {
 #ifdef CRAWLBENCH_MPIRUN
 TEST_F(RunDeterminism, TwoMpiRanksGiveTheRecordsOfALocalRun) {
   const std::vector<nlohmann::json> j1 = reference();
-  ASSERT_EQ(j1.size(), 4u);
+  ASSERT_EQ(j1.size(), 6u);
   // As root OpenMPI refuses to start unless told that this is meant.
   const testing::CommandRun mpi = testing::run_command(
       std::string(CRAWLBENCH_MPIRUN) + " --oversubscribe --allow-run-as-root -np 2 " +
