@@ -39,9 +39,11 @@ struct PhysicsConfig {
   // actuators' work. An injection is a gain beyond it within energy_window_s.
   double energy_window_s = 0.1;  ///< s, in (0, 10]
   /// Largest injection that is not a defect, J, > 0. 10 J is the energy to lift the 47 kg
-  /// crawler by 2.2 cm, or to give it 0.65 m/s: three times the largest gain the tests measured
-  /// in physical motion (the split-impulse position correction and the discrete work sums,
-  /// tests/sim/energy_audit_test.cpp), a twentieth of the launches it exists to catch.
+  /// crawler by 2.2 cm. Measured in physical motion: 0.00-0.01 J in the audit's tests (drops,
+  /// driving, a ramp climb, a flipper lift), 0.1-1 J in the paper suites, up to 7.4 J on rubble
+  /// with loose debris (split-impulse position corrections where flippers press into pieces);
+  /// the launches it exists to catch measure 100-800 J (tests/sim/energy_audit_test.cpp,
+  /// issue 17).
   double energy_tolerance_J = 10.0;
   // Divergence: any of these ends the world with sim::DivergenceError.
   double max_linear_speed_mps = 20.0;      ///< any robot body, m/s, > 0
