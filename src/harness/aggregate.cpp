@@ -82,6 +82,9 @@ json group_stats(const std::vector<const json*>& group, const StatisticsConfig& 
   const auto collisions = metric_values(group, "hull_collisions");
   g["collision_rate"] = number(mean(collisions));  // hull collisions per trial
   g["trials_with_collision"] = with_collision;
+  const auto chassis_low = metric_values(group, "chassis_below_axle_time_s");
+  g["trials_with_chassis_below_axle"] = static_cast<int>(
+      std::count_if(chassis_low.begin(), chassis_low.end(), [](double v) { return v > 0; }));
   g["flipper_frontal_impacts_per_trial"] =
       number(mean(metric_values(group, "flipper_frontal_impacts")));
   const auto side_contacts = metric_values(group, "flipper_side_contacts");

@@ -263,7 +263,8 @@ void MetricsObserver::update_contacts(const StepSample& s, double dt) {
   const double v_forward = s.v_WR_W.dot(heading);
   const core::Vec3 travel = v_forward < -1e-3 ? core::Vec3(-heading) : heading;
   const double cos_cone = std::cos(config_.impact_cone_rad);
-  bool hull_active = false, sensor_active = false, impact_active = false;
+  bool hull_active = false, sensor_active = false, impact_active = false, chassis_low = false;
+  const core::Pose X_RW = s.X_WR.inverse();
   double impact_peak = 0.0;
   std::array<bool, 4> side_active{};
   for (const ContactSample& c : s.contacts) {
@@ -275,6 +276,9 @@ void MetricsObserver::update_contacts(const StepSample& s, double dt) {
       hull_active = true;
       m_.hull_peak_impulse_Ns = std::max(m_.hull_peak_impulse_Ns, c.normal_impulse_Ns);
       if (c.part == RobotPart::kSensor) sensor_active = true;
+      if (c.part == RobotPart::kHull && c.on_root_link && (X_RW * c.p_W).z() < 0.0) {
+        chassis_low = true;
+      }
     }
     const bool flipper = c.part == RobotPart::kFlipperBelt || c.part == RobotPart::kFlipperSide;
     if (flipper && c.normal_impulse_Ns >= config_.impact_min_impulse_Ns &&
@@ -283,6 +287,7 @@ void MetricsObserver::update_contacts(const StepSample& s, double dt) {
       impact_peak = std::max(impact_peak, c.normal_impulse_Ns);
     }
   }
+  if (chassis_low) m_.chassis_below_axle_time_s += dt;
   if (hull_active) {
     if (s.time_s - last_hull_contact_s_ > config_.collision_gap_s) ++m_.hull_collisions;
     m_.hull_collision_time_s += dt;

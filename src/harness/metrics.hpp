@@ -26,6 +26,7 @@ struct ContactSample {
   core::Vec3 p_W{0, 0, 0};  ///< contact point, in W (m)
   core::Vec3 n_W{0, 0, 1};  ///< unit contact normal in W, pointing from the terrain into the robot
   double normal_impulse_Ns = 0.0;  ///< normal impulse applied in this step (N·s), >= 0
+  bool on_root_link = false;       ///< on the robot's root link (the crawler's chassis)
 };
 
 /// The state of the robot after one physics step; filled in by the simulator's trial loop.
@@ -117,6 +118,10 @@ struct TrialMetrics {
   double hull_collision_time_s = 0.0;
   double hull_peak_impulse_Ns = 0.0;
   int sensor_contacts = 0;  ///< episodes of sensor contact (also counted as hull collisions)
+  /// Time with the chassis (a hull contact on the root link) touching something below the
+  /// pulley axes (z < 0 in R): debris the belts should have climbed or passed under it. Long
+  /// stretches of it in a stuck trial mean the body, not the controller, stopped the robot.
+  double chassis_below_axle_time_s = 0.0;
   int flipper_frontal_impacts = 0;
   double flipper_peak_impact_Ns = 0.0;
   /// A flipper's side plate on the terrain: the flipper beside an obstacle rather than on it

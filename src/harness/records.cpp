@@ -60,6 +60,7 @@ json metrics_json(const TrialMetrics& m) {
   j["hull_collision_time_s"] = number(m.hull_collision_time_s);
   j["hull_peak_impulse_Ns"] = number(m.hull_peak_impulse_Ns);
   j["sensor_contacts"] = m.sensor_contacts;
+  j["chassis_below_axle_time_s"] = number(m.chassis_below_axle_time_s);
   j["flipper_frontal_impacts"] = m.flipper_frontal_impacts;
   j["flipper_peak_impact_Ns"] = number(m.flipper_peak_impact_Ns);
   // Per flipper as an object (LF, LB, RF, RB) plus the sum over the four.

@@ -404,7 +404,8 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
         sample.mode = mode;
         sample.contacts.clear();
         for (const sim::Contact& c : world.contacts()) {
-          sample.contacts.push_back({c.part, c.flipper, c.p_W, c.n_W, c.normal_impulse_Ns});
+          sample.contacts.push_back(
+              {c.part, c.flipper, c.p_W, c.n_W, c.normal_impulse_Ns, c.link == model.root_link});
         }
         observer.observe(sample);
       }

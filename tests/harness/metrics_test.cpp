@@ -215,6 +215,26 @@ TEST(Metrics, FlipperSideContactsPerFlipperMergeAcrossShortGaps) {
   EXPECT_EQ(m.flipper_side_contact_time_s[3], 0.0);
 }
 
+TEST(Metrics, ChassisBelowTheAxlesCountsOnlyTheRootLinkUnderThePulleyAxes) {
+  // The robot frame R at height 0.085 m (pulley axes): a chassis contact at z = 0.07 m is below
+  // them during [1.0, 1.5]; one at z = 0.12 m (above the axes), one on another link's hull (a
+  // track side face) at z = 0.03 m and a zero-impulse one below never count.
+  auto in = [](double t, double a, double b) { return t >= a - 1e-9 && t <= b + 1e-9; };
+  const auto o = run(goal_at(10.0, 3.0), {}, 0.01, 3.0, [&](double t) {
+    StepSample s = at(t, 0.01 * t);
+    s.X_WR.translation().z() = 0.085;
+    if (in(t, 1.0, 1.5)) {
+      s.contacts.push_back(
+          {RobotPart::kHull, -1, Vec3(0.2, 0, 0.07), Vec3(-0.4, 0, 0.9), 0.3, true});
+    }
+    s.contacts.push_back({RobotPart::kHull, -1, Vec3(0.2, 0, 0.12), Vec3(-1, 0, 0), 0.3, true});
+    s.contacts.push_back({RobotPart::kHull, -1, Vec3(0.0, 0.2, 0.03), Vec3(0, -1, 0), 0.3, false});
+    s.contacts.push_back({RobotPart::kHull, -1, Vec3(0.1, 0, 0.07), Vec3(0, 0, 1), 0.0, true});
+    return s;
+  });
+  EXPECT_NEAR(o.metrics().chassis_below_axle_time_s, 0.5, 0.011);
+}
+
 TEST(Metrics, FlipperFirstRiseCountsOnlyAboveTheAngleInsideTheRegion) {
   // x = 0.2 t; the region ends at x = 0.5 m (t = 2.5 s). LF reaches 0.3 rad (17 deg) at
   // 1.0 s: risen at 1.0. LB stays at 0.1 rad (5.7 deg < 10): never. RB reaches 0.2 rad at
