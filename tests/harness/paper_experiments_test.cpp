@@ -98,31 +98,35 @@ void expect_stairs_climbed(const TrialResult& r) {
   EXPECT_GT(r.trajectory.back().p_WR.z(), 1.0 + kPulleyRadius - 0.02);
 }
 
-/// The driving-mode pitches of a stairs trial inside the window where the whole robot lies on
-/// the flight (see expect_stairs_driving_pitch), deg, nose up positive.
-std::vector<double> stairs_driving_pitches_deg(const TrialResult& r);
+/// The driving-mode rows of a stairs trial inside the window where the whole robot lies on the
+/// flight. From the rear flipper tip on the first nosing (1.0, 0.2) to the front flipper tip on
+/// the top one (1.8, 1.0), with the flippers along the body: a pulley touches the 45 deg line
+/// r_p·sin 45 ahead of its axis, the axes are l_b/2·cos 45 from the centre and the tips
+/// l_f·cos 45 beyond the axes: centre x in [1.306, 1.378].
+std::vector<const TrajectoryRow*> stairs_flight_driving_rows(const TrialResult& r) {
+  const double axis = kHalfBody * std::cos(M_PI / 4);         // centre to pulley axis, along x
+  const double contact = kPulleyRadius * std::sin(M_PI / 4);  // pulley axis to its contact
+  const double tip = kFlipperLength * std::cos(M_PI / 4);     // pulley axis to flipper tip
+  const double x_min = 1.0 - contact + axis + tip, x_max = 1.8 - contact - axis - tip;
+  std::vector<const TrajectoryRow*> rows;
+  for (const TrajectoryRow& row : r.trajectory) {
+    const double x = row.p_WR.x();
+    if (row.mode == "driving" && x >= x_min && x <= x_max) rows.push_back(&row);
+  }
+  return rows;
+}
 
 void expect_stairs_driving_pitch(const TrialResult& r) {
   ASSERT_EQ(r.outcome, Outcome::kSuccess) << to_string(r.outcome) << ": " << r.message;
   // The middle section: the whole robot, flipper tips included, lies on the flight, so the
   // body can only rest on the nosings (a line through them is exactly 45 deg; the track
-  // bottom is tangent to it when both pulleys touch it). From the rear flipper tip on the
-  // first nosing (1.0, 0.2) to the front flipper tip on the top one (1.8, 1.0), with the
-  // flippers along the body: a pulley touches the 45 deg line r_p·sin 45 ahead of its axis,
-  // the axes are l_b/2·cos 45 from the centre and the tips l_f·cos 45 beyond the axes: centre x
-  // in [1.306, 1.378]. Outside it a flipper reaches the floor or the landing and Algorithm 1
-  // puts it down there, which tilts the body off the nosing line (measured below).
-  const double axis = kHalfBody * std::cos(M_PI / 4);         // centre to pulley axis, along x
-  const double contact = kPulleyRadius * std::sin(M_PI / 4);  // pulley axis to its contact
-  const double tip = kFlipperLength * std::cos(M_PI / 4);     // pulley axis to flipper tip
-  const double x_min = 1.0 - contact + axis + tip, x_max = 1.8 - contact - axis - tip;
-  int rows = 0;
-  for (const TrajectoryRow& row : r.trajectory) {
-    const double x = row.p_WR.x();
-    if (row.mode != "driving" || x < x_min || x > x_max) continue;
-    ++rows;
+  // bottom is tangent to it when both pulleys touch it). Outside it a flipper reaches the floor
+  // or the landing and Algorithm 1 puts it down there, which tilts the body off the nosing
+  // line (measured below).
+  const std::vector<const TrajectoryRow*> rows = stairs_flight_driving_rows(r);
+  for (const TrajectoryRow* row : rows) {
     // REP 103: nose up is negative pitch.
-    EXPECT_NEAR(-row.pitch_rad, M_PI / 4, core::deg_to_rad(5.0)) << "t = " << row.time_s;
+    EXPECT_NEAR(-row->pitch_rad, M_PI / 4, core::deg_to_rad(5.0)) << "t = " << row->time_s;
   }
   // Measured (oracle): seed 1 keeps 44.7-45.9 deg over 12 driving rows (0.6 s); the 20
   // perturbed trials of paper_robustness.yaml 44.0-48.9 deg, all in the band. The earlier,
@@ -133,22 +137,7 @@ void expect_stairs_driving_pitch(const TrialResult& r) {
   // starts (Eq. 22 smoothing carries its lower pitch target ~0.5 s into driving mode); the
   // highest, 48.0-52.6 deg, at x = 1.18-1.22 m (or 1.40 m) with the rear flippers at +6 to
   // +19 deg, just lifted off the lower treads, the rear pulley dropping below the nosing line.
-  EXPECT_GE(rows, 5);
-}
-
-std::vector<double> stairs_driving_pitches_deg(const TrialResult& r) {
-  const double axis = kHalfBody * std::cos(M_PI / 4);
-  const double contact = kPulleyRadius * std::sin(M_PI / 4);
-  const double tip = kFlipperLength * std::cos(M_PI / 4);
-  const double x_min = 1.0 - contact + axis + tip, x_max = 1.8 - contact - axis - tip;
-  std::vector<double> pitches;
-  for (const TrajectoryRow& row : r.trajectory) {
-    const double x = row.p_WR.x();
-    if (row.mode == "driving" && x >= x_min && x <= x_max) {
-      pitches.push_back(core::rad_to_deg(-row.pitch_rad));
-    }
-  }
-  return pitches;
+  EXPECT_GE(rows.size(), 5u);
 }
 
 /// Runs every trial of a scenario of a suite (with trajectories) and counts those that pass.
@@ -282,10 +271,11 @@ TEST(PaperExperimentsLidar, StairsClimbed) { expect_stairs_climbed(lidar("stairs
 TEST(PaperExperimentsLidar, StairsDrivingPitchNear45DegInMostPerturbedTrials) {
   const int in_band =
       count_trials("paper_robustness_lidar.yaml", "stairs", 20, [](const TrialResult& r) {
-        const std::vector<double> pitches = stairs_driving_pitches_deg(r);
-        return r.outcome == Outcome::kSuccess && pitches.size() >= 5 &&
-               std::all_of(pitches.begin(), pitches.end(),
-                           [](double p) { return std::abs(p - 45.0) <= 5.0; });
+        const std::vector<const TrajectoryRow*> rows = stairs_flight_driving_rows(r);
+        return r.outcome == Outcome::kSuccess && rows.size() >= 5 &&
+               std::all_of(rows.begin(), rows.end(), [](const TrajectoryRow* row) {
+                 return std::abs(-row->pitch_rad - M_PI / 4) <= core::deg_to_rad(5.0);
+               });
       });
   EXPECT_GE(in_band, 13);
 }
