@@ -17,6 +17,7 @@
 #include "core/error.hpp"
 #include "sim/belt_contact.hpp"
 #include "sim/energy_audit.hpp"
+#include "sim/joint_stop.hpp"
 
 namespace crawlbench::sim {
 
@@ -120,6 +121,7 @@ struct HingeInfo {
   int body_a = -1;
   int body_b = -1;
   std::unique_ptr<btHingeConstraint> hinge;
+  std::unique_ptr<JointStop> stop;  // the end stops of a revolute joint (after `hinge`)
   btJointFeedback feedback;
   double lower = 0, upper = 0, effort = 0, velocity = 0;
   bool limited = false;
@@ -238,7 +240,10 @@ struct World::Impl {
 
   ~Impl() {
     if (world) {
-      for (auto& h : hinges) world->removeConstraint(h.hinge.get());
+      for (auto& h : hinges) {
+        if (h.stop) world->removeConstraint(h.stop.get());
+        world->removeConstraint(h.hinge.get());
+      }
       for (auto& b : bodies) world->removeRigidBody(b.body.get());
       for (auto& b : loose_bodies) world->removeRigidBody(b.get());
       for (auto& b : solid_bodies) world->removeRigidBody(b.get());
@@ -567,7 +572,7 @@ void World::Impl::build_robot(const core::Pose& X_WR, const std::array<double, 4
     h.upper = joint.upper;
     h.effort = joint.effort > 0 ? joint.effort : 1e6;
     h.velocity = joint.velocity > 0 ? joint.velocity : 100.0;
-    if (h.limited) h.hinge->setLimit(kHingeSign * h.upper, kHingeSign * h.lower, 0.9, 0.3, 1.0);
+    if (h.limited) h.stop = std::make_unique<JointStop>(*h.hinge, kHingeSign, h.lower, h.upper);
     h.hinge->setJointFeedback(&h.feedback);
     hinges.push_back(std::move(h));
     hinge_of_joint[j] = static_cast<int>(hinges.size() - 1);
@@ -575,6 +580,7 @@ void World::Impl::build_robot(const core::Pose& X_WR, const std::array<double, 4
   for (auto& h : hinges) {
     h.hinge->setJointFeedback(&h.feedback);  // addresses are stable now
     world->addConstraint(h.hinge.get(), true);
+    if (h.stop) world->addConstraint(h.stop.get(), true);
   }
   for (int f = 0; f < 4; ++f) {
     if (model.flipper_joints[f] >= 0) {
