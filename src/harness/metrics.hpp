@@ -42,6 +42,9 @@ struct StepSample {
   std::array<double, 4> joint_velocity_radps{};  ///< joint velocities
   std::string mode;                     ///< controller mode label ("traversing", "driving", ...)
   std::vector<ContactSample> contacts;  ///< all robot contact points of this step
+  /// Pose in W of every loose piece of the terrain (frame P of terrain::LoosePiece), as
+  /// World::loose_piece_poses_W(); filled only while a trajectory is recorded.
+  std::vector<core::Pose> loose_piece_poses_W;
 };
 
 /// An axis-aligned region of W; each bound is optional (absent = unbounded).
@@ -93,6 +96,13 @@ enum class Outcome { kSuccess, kTippedOver, kStuck, kTimeout, kOutOfBounds, kErr
 const char* to_string(Outcome outcome);
 std::optional<Outcome> outcome_from_string(const std::string& text);
 
+/// Where a loose piece of debris has moved to: its index in terrain::TerrainMesh::loose_pieces
+/// and the pose of its frame P in W.
+struct DebrisPose {
+  int piece = 0;
+  core::Pose X_WP = core::Pose::Identity();
+};
+
 /// One row of a recorded trajectory (see README, "Trajectory columns").
 struct TrajectoryRow {
   double time_s = 0.0;
@@ -100,7 +110,14 @@ struct TrajectoryRow {
   double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
   std::array<double, 4> joint_angle_rad{}, joint_target_rad{};
   std::string mode;
+  /// The loose pieces that moved by more than kDebrisMoveThreshold_m or _rad since the row
+  /// that last listed them (or since the start); a piece not listed is where it was.
+  std::vector<DebrisPose> moved_debris;
 };
+
+/// How far a loose piece moves before a trajectory row lists its new pose.
+inline constexpr double kDebrisMoveThreshold_m = 1e-3;
+inline constexpr double kDebrisMoveThreshold_rad = 0.01;
 
 /// Every metric of one trial. Optional values are absent (JSON null) when undefined, e.g. the
 /// time to goal of a trial that did not reach it, or the stability margin with no support.
@@ -194,6 +211,7 @@ class MetricsObserver {
   double last_impact_s_ = -1e300;
   double last_side_contact_s_ = -1e300;
   double next_record_s_ = 0.0;
+  std::vector<core::Pose> recorded_debris_W_;  // each loose piece's last recorded pose
   std::vector<TrajectoryRow> trajectory_;
 };
 

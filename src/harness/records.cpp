@@ -348,6 +348,27 @@ std::string trajectory_csv(const std::vector<TrajectoryRow>& rows) {
   return out.str();
 }
 
+std::string debris_track_csv(const std::vector<TrajectoryRow>& rows) {
+  std::ostringstream out;
+  out.precision(9);
+  bool any = false;
+  for (const TrajectoryRow& r : rows) {
+    for (const DebrisPose& d : r.moved_debris) {
+      if (!any) out << "time_s,piece,x_m,y_m,z_m,qw,qx,qy,qz\n";
+      any = true;
+      const core::Vec3 p = d.X_WP.translation();
+      const Eigen::Quaterniond q(d.X_WP.linear());
+      out << r.time_s << ',' << d.piece << ',' << p.x() << ',' << p.y() << ',' << p.z() << ','
+          << q.w() << ',' << q.x() << ',' << q.y() << ',' << q.z() << '\n';
+    }
+  }
+  return any ? out.str() : std::string();
+}
+
+std::string debris_track_file_name(const std::string& trial_id) {
+  return std::filesystem::path(trajectory_file_name(trial_id)).stem().string() + ".debris.csv";
+}
+
 std::string trajectory_file_name(const std::string& trial_id) {
   std::string name;
   for (char c : trial_id) {

@@ -73,4 +73,10 @@ std::string trajectory_csv(const std::vector<TrajectoryRow>& rows);
 /// "scenario#3" -> "scenario__3.csv": a file name without shell-special characters.
 std::string trajectory_file_name(const std::string& trial_id);
 
+/// The loose debris' moves of a trajectory as CSV (time_s, piece, x_m, y_m, z_m, qw, qx, qy,
+/// qz: the piece's pose in W from that time on), or "" when no piece moved.
+std::string debris_track_csv(const std::vector<TrajectoryRow>& rows);
+/// trajectories/<name>.debris.csv beside the trajectory of a trial.
+std::string debris_track_file_name(const std::string& trial_id);
+
 }  // namespace crawlbench::harness

@@ -252,8 +252,11 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
     if (options.record == RecordMode::kAll ||
         (options.record == RecordMode::kFailures && !success)) {
       if (!done.trajectory.empty()) {
-        write_text(dir / "trajectories" / trajectory_file_name(done.record.value("trial_id", "")),
+        const std::string id = done.record.value("trial_id", "");
+        write_text(dir / "trajectories" / trajectory_file_name(id),
                    trajectory_csv(done.trajectory));
+        const std::string debris = debris_track_csv(done.trajectory);
+        if (!debris.empty()) write_text(dir / "trajectories" / debris_track_file_name(id), debris);
       }
     }
     writer.append(done.record);

@@ -185,8 +185,18 @@ void run_isolated(const SuiteSpec& suite, const std::vector<TrialRef>& trials,
 json trajectory_to_json(const std::vector<TrajectoryRow>& rows) {
   json a = json::array();
   for (const auto& r : rows) {
-    a.push_back({r.time_s, r.p_WR.x(), r.p_WR.y(), r.p_WR.z(), r.roll_rad, r.pitch_rad, r.yaw_rad,
-                 r.joint_angle_rad, r.joint_target_rad, r.mode});
+    json row = {r.time_s,    r.p_WR.x(), r.p_WR.y(),        r.p_WR.z(),         r.roll_rad,
+                r.pitch_rad, r.yaw_rad,  r.joint_angle_rad, r.joint_target_rad, r.mode};
+    if (!r.moved_debris.empty()) {
+      json debris = json::array();
+      for (const DebrisPose& d : r.moved_debris) {
+        const core::Vec3 p = d.X_WP.translation();
+        const Eigen::Quaterniond q(d.X_WP.linear());
+        debris.push_back({d.piece, p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()});
+      }
+      row.push_back(std::move(debris));
+    }
+    a.push_back(std::move(row));
   }
   return a;
 }
@@ -203,6 +213,17 @@ std::vector<TrajectoryRow> trajectory_from_json(const json& a) {
     r.joint_angle_rad = e[7].get<std::array<double, 4>>();
     r.joint_target_rad = e[8].get<std::array<double, 4>>();
     r.mode = e[9].get<std::string>();
+    if (e.size() > 10) {
+      for (const auto& d : e[10]) {
+        DebrisPose pose;
+        pose.piece = d[0];
+        pose.X_WP.translation() = core::Vec3(d[1], d[2], d[3]);
+        pose.X_WP.linear() = Eigen::Quaterniond(d[4].get<double>(), d[5], d[6], d[7])
+                                 .normalized()
+                                 .toRotationMatrix();
+        r.moved_debris.push_back(pose);
+      }
+    }
     rows.push_back(std::move(r));
   }
   return rows;

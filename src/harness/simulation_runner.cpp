@@ -318,6 +318,7 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
   const int steps_per_tick =
       std::max(1, static_cast<int>(std::lround(1.0 / setup.control_rate_hz / world.dt_s())));
   std::vector<core::Pose> X_WL;  // link poses, reused every tick and step
+  const bool has_loose_debris = !world.loose_piece_poses_W().empty();
   StepSample sample;  // reused every step: no allocation in the loop once contacts have grown
   api::TickOutput output{};
   control::FlipperArray joint_targets{};
@@ -402,6 +403,9 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
           sample.joint_velocity_radps[f] = state[f].velocity_radps;
         }
         sample.mode = mode;
+        if (context.record_trajectory && has_loose_debris) {
+          sample.loose_piece_poses_W = world.loose_piece_poses_W();
+        }
         sample.contacts.clear();
         for (const sim::Contact& c : world.contacts()) {
           sample.contacts.push_back(

@@ -67,7 +67,8 @@ RgbImage perspective_picture(SceneRenderer& renderer, const RecordedTrial& trial
     camera = overview_camera(path, static_cast<double>(width) / height);
   }
   const std::vector<core::Pose> X_WL = link_poses_W(*trial.robot, row);
-  return renderer.render(camera, X_WL, width, height, supersample);
+  const std::vector<core::Pose> X_WP = debris_poses_at(trial.terrain, trial.debris_track, t_s);
+  return renderer.render(camera, X_WL, width, height, supersample, X_WP);
 }
 
 ReplayStats write_replay(const RecordedTrial& trial, const ReplayOptions& options,

@@ -57,61 +57,124 @@ json read_json_if_exists(const fs::path& file) {
 
 }  // namespace
 
-std::vector<harness::TrajectoryRow> read_trajectory_csv(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw core::FileError("cannot read trajectory '" + file.string() + "'");
-  std::string line;
-  if (!std::getline(in, line)) throw core::FileError(file.string() + ": empty trajectory file");
-  const std::vector<std::string> header = split_csv(line);
-  auto column = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) {
-      throw core::FileError(file.string() + ": no column '" + name + "' in the header");
+namespace {
+
+/// A CSV file with a header, read row by row; columns are found by name, so files with more
+/// or reordered columns read the same. Errors name the file, the line and the column.
+class CsvReader {
+ public:
+  CsvReader(const fs::path& file, const std::string& what) : file_(file), in_(file) {
+    if (!in_) throw core::FileError("cannot read " + what + " '" + file.string() + "'");
+    std::string line;
+    if (!std::getline(in_, line))
+      throw core::FileError(file.string() + ": empty " + what + " file");
+    header_ = split_csv(line);
+  }
+  size_t column(const std::string& name) const {
+    const auto it = std::find(header_.begin(), header_.end(), name);
+    if (it == header_.end()) {
+      throw core::FileError(file_.string() + ": no column '" + name + "' in the header");
     }
-    return static_cast<size_t>(it - header.begin());
-  };
-  const size_t c_time = column("time_s");
-  const size_t c_pos[3] = {column("x_m"), column("y_m"), column("z_m")};
-  const size_t c_rpy[3] = {column("roll_rad"), column("pitch_rad"), column("yaw_rad")};
+    return static_cast<size_t>(it - header_.begin());
+  }
+  /// Reads the next non-empty row; false at the end.
+  bool next() {
+    std::string line;
+    while (std::getline(in_, line)) {
+      ++line_number_;
+      if (line.empty()) continue;
+      fields_ = split_csv(line);
+      if (fields_.size() != header_.size()) {
+        throw core::FileError(file_.string() + ":" + std::to_string(line_number_) + ": " +
+                              std::to_string(fields_.size()) + " fields, header has " +
+                              std::to_string(header_.size()));
+      }
+      return true;
+    }
+    return false;
+  }
+  const std::string& text(size_t c) const { return fields_[c]; }
+  double number(size_t c) const {
+    try {
+      return std::stod(fields_[c]);
+    } catch (const std::exception&) {
+      throw core::FileError(file_.string() + ":" + std::to_string(line_number_) + ": column '" +
+                            header_[c] + "' is not a number ('" + fields_[c] + "')");
+    }
+  }
+
+ private:
+  fs::path file_;
+  std::ifstream in_;
+  std::vector<std::string> header_;
+  std::vector<std::string> fields_;
+  int line_number_ = 1;
+};
+
+}  // namespace
+
+std::vector<harness::TrajectoryRow> read_trajectory_csv(const fs::path& file) {
+  CsvReader csv(file, "trajectory");
+  const size_t c_time = csv.column("time_s");
+  const size_t c_pos[3] = {csv.column("x_m"), csv.column("y_m"), csv.column("z_m")};
+  const size_t c_rpy[3] = {csv.column("roll_rad"), csv.column("pitch_rad"), csv.column("yaw_rad")};
   size_t c_angle[4], c_target[4];
   for (int f = 0; f < 4; ++f) {
-    c_angle[f] = column(std::string("angle_") + core::kFlipperNames[f] + "_rad");
-    c_target[f] = column(std::string("target_") + core::kFlipperNames[f] + "_rad");
+    c_angle[f] = csv.column(std::string("angle_") + core::kFlipperNames[f] + "_rad");
+    c_target[f] = csv.column(std::string("target_") + core::kFlipperNames[f] + "_rad");
   }
-  const size_t c_mode = column("mode");
+  const size_t c_mode = csv.column("mode");
   std::vector<harness::TrajectoryRow> rows;
-  int line_number = 1;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (line.empty()) continue;
-    const std::vector<std::string> f = split_csv(line);
-    if (f.size() != header.size()) {
-      throw core::FileError(file.string() + ":" + std::to_string(line_number) + ": " +
-                            std::to_string(f.size()) + " fields, header has " +
-                            std::to_string(header.size()));
-    }
-    auto number = [&](size_t c) {
-      try {
-        return std::stod(f[c]);
-      } catch (const std::exception&) {
-        throw core::FileError(file.string() + ":" + std::to_string(line_number) + ": column '" +
-                              header[c] + "' is not a number ('" + f[c] + "')");
-      }
-    };
+  while (csv.next()) {
     harness::TrajectoryRow r;
-    r.time_s = number(c_time);
-    r.p_WR = core::Vec3(number(c_pos[0]), number(c_pos[1]), number(c_pos[2]));
-    r.roll_rad = number(c_rpy[0]);
-    r.pitch_rad = number(c_rpy[1]);
-    r.yaw_rad = number(c_rpy[2]);
+    r.time_s = csv.number(c_time);
+    r.p_WR = core::Vec3(csv.number(c_pos[0]), csv.number(c_pos[1]), csv.number(c_pos[2]));
+    r.roll_rad = csv.number(c_rpy[0]);
+    r.pitch_rad = csv.number(c_rpy[1]);
+    r.yaw_rad = csv.number(c_rpy[2]);
     for (int k = 0; k < 4; ++k) {
-      r.joint_angle_rad[k] = number(c_angle[k]);
-      r.joint_target_rad[k] = number(c_target[k]);
+      r.joint_angle_rad[k] = csv.number(c_angle[k]);
+      r.joint_target_rad[k] = csv.number(c_target[k]);
     }
-    r.mode = f[c_mode];
+    r.mode = csv.text(c_mode);
     rows.push_back(std::move(r));
   }
   return rows;
+}
+
+std::vector<DebrisMove> read_debris_track_csv(const fs::path& file) {
+  CsvReader csv(file, "debris track");
+  const size_t c_time = csv.column("time_s");
+  const size_t c_piece = csv.column("piece");
+  const size_t c_pos[3] = {csv.column("x_m"), csv.column("y_m"), csv.column("z_m")};
+  const size_t c_q[4] = {csv.column("qw"), csv.column("qx"), csv.column("qy"), csv.column("qz")};
+  std::vector<DebrisMove> moves;
+  while (csv.next()) {
+    DebrisMove m;
+    m.time_s = csv.number(c_time);
+    m.pose.piece = static_cast<int>(csv.number(c_piece));
+    m.pose.X_WP.translation() =
+        core::Vec3(csv.number(c_pos[0]), csv.number(c_pos[1]), csv.number(c_pos[2]));
+    m.pose.X_WP.linear() = Eigen::Quaterniond(csv.number(c_q[0]), csv.number(c_q[1]),
+                                              csv.number(c_q[2]), csv.number(c_q[3]))
+                               .normalized()
+                               .toRotationMatrix();
+    moves.push_back(m);
+  }
+  return moves;
+}
+
+std::vector<core::Pose> debris_poses_at(const terrain::TerrainMesh& terrain,
+                                        const std::vector<DebrisMove>& track, double t_s) {
+  std::vector<core::Pose> X_WP;
+  for (const terrain::LoosePiece& piece : terrain.loose_pieces) X_WP.push_back(piece.X_WP);
+  for (const DebrisMove& m : track) {  // in time order: the last move at or before t wins
+    if (m.time_s > t_s + 1e-9) break;
+    if (m.pose.piece >= 0 && m.pose.piece < static_cast<int>(X_WP.size())) {
+      X_WP[m.pose.piece] = m.pose.X_WP;
+    }
+  }
+  return X_WP;
 }
 
 harness::TrajectoryRow state_at(const std::vector<harness::TrajectoryRow>& rows, double t_s) {
@@ -274,6 +337,8 @@ RecordedTrial ResultsFolder::load(const std::string& trial_id, bool require_traj
   if (fs::exists(out.trajectory_file)) {
     out.trajectory = read_trajectory_csv(out.trajectory_file);
   }
+  const fs::path debris_file = dir_ / "trajectories" / harness::debris_track_file_name(trial_id);
+  if (fs::exists(debris_file)) out.debris_track = read_debris_track_csv(debris_file);
   if (require_trajectory && out.trajectory.empty()) {
     throw core::InputError("trial '" + trial_id + "' has no recorded trajectory (" +
                            out.trajectory_file.string() +

@@ -26,6 +26,21 @@ namespace crawlbench::report {
 /// src/harness/README.md, "Trajectory columns"; found by header name). Throws core::FileError.
 std::vector<harness::TrajectoryRow> read_trajectory_csv(const std::filesystem::path& file);
 
+/// A loose piece's pose from time_s on (a row of trajectories/<trial>.debris.csv).
+struct DebrisMove {
+  double time_s = 0.0;
+  harness::DebrisPose pose;
+};
+
+/// Reads the debris track written beside a trajectory (harness::debris_track_csv), in time
+/// order. Throws core::FileError.
+std::vector<DebrisMove> read_debris_track_csv(const std::filesystem::path& file);
+
+/// Where every loose piece of `terrain` is at time t (s): its last recorded move at or before t,
+/// else its start pose (as TerrainMesh::loose_pieces).
+std::vector<core::Pose> debris_poses_at(const terrain::TerrainMesh& terrain,
+                                        const std::vector<DebrisMove>& track, double t_s);
+
 /// The recorded state at time t (s): positions, angles and flipper angles interpolated linearly
 /// between the neighbouring rows (yaw the short way round), the mode of the earlier row; t is
 /// clamped to the recorded span. `rows` must be non-empty and sorted by time.
@@ -46,6 +61,7 @@ struct RecordedTrial {
   std::shared_ptr<const robot::RobotModel> robot;
   std::vector<harness::TrajectoryRow> trajectory;  ///< empty when none was recorded
   std::filesystem::path trajectory_file;           ///< where it is (or would be)
+  std::vector<DebrisMove> debris_track;  ///< loose pieces' moves; empty if none moved or recorded
 };
 
 /// A results folder (see src/harness/README.md, "Output folder").

@@ -103,7 +103,9 @@ SceneRenderer::SceneRenderer(std::shared_ptr<const sensors::EmbreeDevice> device
     std::vector<Vec3> normals;
     for (const auto& t : piece.triangles) normals.push_back(triangle_normal(piece.vertices_P, t));
     debris_normals_P_.push_back(std::move(normals));
+    debris_start_W_.push_back(piece.X_WP);
   }
+  R_WP_.assign(debris_start_W_.size(), core::Mat3::Identity());
   for (size_t i = 0; i < robot.links.size(); ++i) {
     sensors::RayMesh mesh;
     for (const robot::CollisionShape& shape : robot.links[i].collisions) {
@@ -126,10 +128,15 @@ SceneRenderer::SceneRenderer(std::shared_ptr<const sensors::EmbreeDevice> device
 }
 
 RgbImage SceneRenderer::render(const Camera& camera, std::span<const core::Pose> X_WL, int width,
-                               int height, int supersample) {
+                               int height, int supersample, std::span<const core::Pose> X_WP) {
   if (X_WL.size() != model_link_count_) {
     throw std::invalid_argument("SceneRenderer: " + std::to_string(X_WL.size()) +
                                 " link poses for " + std::to_string(model_link_count_) + " links");
+  }
+  if (!X_WP.empty() && X_WP.size() != debris_start_W_.size()) {
+    throw std::invalid_argument("SceneRenderer: " + std::to_string(X_WP.size()) +
+                                " debris poses for " + std::to_string(debris_start_W_.size()) +
+                                " loose pieces");
   }
   if (width <= 0 || height <= 0) throw std::invalid_argument("SceneRenderer: empty image");
   const int ss = std::clamp(supersample, 1, 4);
@@ -137,6 +144,11 @@ RgbImage SceneRenderer::render(const Camera& camera, std::span<const core::Pose>
     const core::Pose& X = X_WL[links_[k].model_link];
     scene_.set_robot_link_pose(static_cast<int>(k), X);
     R_WL_[k] = X.linear();
+  }
+  const std::span<const core::Pose> debris = X_WP.empty() ? debris_start_W_ : X_WP;
+  for (size_t i = 0; i < debris.size(); ++i) {
+    scene_.set_debris_pose(static_cast<int>(i), debris[i]);
+    R_WP_[i] = debris[i].linear();
   }
   scene_.commit();
 
@@ -185,8 +197,7 @@ RgbImage SceneRenderer::render(const Camera& camera, std::span<const core::Pose>
                   base = terrain_colour(p);
                   break;
                 case sensors::BodyKind::kDebris:
-                  // Loose pieces are drawn where they started (their motion is not recorded).
-                  n = debris_normals_P_[body][prim];
+                  n = R_WP_[body] * debris_normals_P_[body][prim];
                   base = {150, 130, 110};
                   break;
                 case sensors::BodyKind::kRobotLink:

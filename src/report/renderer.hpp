@@ -57,8 +57,10 @@ class SceneRenderer {
 
   /// Renders the robot with its links at X_WL (one pose per link of the model, as
   /// RobotModel::links) into a width x height image, `supersample`^2 rays per pixel (1..4).
+  /// Loose debris is drawn at X_WP (one pose per TerrainMesh::loose_pieces entry), or where it
+  /// starts when X_WP is empty.
   RgbImage render(const Camera& camera, std::span<const core::Pose> X_WL, int width, int height,
-                  int supersample = 1);
+                  int supersample = 1, std::span<const core::Pose> X_WP = {});
 
  private:
   struct LinkSurface {
@@ -71,7 +73,9 @@ class SceneRenderer {
   std::vector<core::Vec3> terrain_normals_W_;  // (n_triangles of the terrain)
   std::vector<LinkSurface> links_;             // by scene link index
   std::vector<std::vector<core::Vec3>> debris_normals_P_;
-  std::vector<core::Mat3> R_WL_;  // rotation of each scene link for the frame being drawn
+  std::vector<core::Pose> debris_start_W_;  // each loose piece's start pose
+  std::vector<core::Mat3> R_WP_;            // rotation of each piece for the frame being drawn
+  std::vector<core::Mat3> R_WL_;            // rotation of each scene link for the frame being drawn
   size_t model_link_count_ = 0;
 };
 

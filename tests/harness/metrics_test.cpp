@@ -9,6 +9,7 @@
 #include "core/config_reader.hpp"
 #include "core/frames.hpp"
 #include "harness/aggregate.hpp"
+#include "harness/scheduler.hpp"
 
 namespace crawlbench::harness {
 namespace {
@@ -334,6 +335,39 @@ TEST(Metrics, TrajectoryIsRecordedAt20Hz) {
   EXPECT_NEAR(rows[1].time_s, 0.05, 1e-9);
   EXPECT_NEAR(rows.back().time_s, 1.0, 1e-9);
   EXPECT_NEAR(rows.back().p_WR.x(), 0.1, 1e-9);
+}
+
+TEST(Metrics, TrajectoryRowsListOnlyTheDebrisThatMoved) {
+  // Two loose pieces: piece 0 stays, piece 1 slides 2 cm between 0.3 and 0.5 s, then turns.
+  auto make = [](double t) {
+    StepSample s = at(t, 0.1 * t);
+    core::Pose X1 = core::make_pose(Vec3(2.0, 0, 0.05), 0, 0, 0);
+    X1.translation().x() += 0.02 * std::clamp((t - 0.3) / 0.2, 0.0, 1.0);
+    if (t > 0.72) X1 = core::make_pose(X1.translation(), 0, 0, 0.3);
+    s.loose_piece_poses_W = {core::make_pose(Vec3(1.0, 0.5, 0.02), 0, 0, 0), X1};
+    return s;
+  };
+  const auto o = run(goal_at(10.0, 1.0), {}, 0.001, 1.0, make, true);
+  std::vector<std::pair<double, harness::DebrisPose>> moves;
+  for (const auto& row : o.trajectory()) {
+    for (const auto& d : row.moved_debris) moves.push_back({row.time_s, d});
+  }
+  // Rows every 0.05 s: the slide gives 0.35 .. 0.5 (5 mm per row), the turn 0.75.
+  ASSERT_EQ(moves.size(), 5u);
+  for (const auto& [t, d] : moves) EXPECT_EQ(d.piece, 1) << "piece 0 never moved";
+  EXPECT_NEAR(moves.front().first, 0.35, 1e-9);
+  EXPECT_NEAR(moves[3].second.X_WP.translation().x(), 2.02, 1e-9);
+  EXPECT_NEAR(moves.back().first, 0.75, 1e-9);
+  EXPECT_NEAR(core::rpy_from_rotation(moves.back().second.X_WP.linear()).yaw, 0.3, 1e-9);
+  // A trajectory's JSON (--isolate, MPI) carries the moves.
+  const auto back = harness::trajectory_from_json(harness::trajectory_to_json(o.trajectory()));
+  size_t n = 0;
+  for (size_t i = 0; i < back.size(); ++i) {
+    ASSERT_EQ(back[i].moved_debris.size(), o.trajectory()[i].moved_debris.size());
+    n += back[i].moved_debris.size();
+  }
+  EXPECT_EQ(n, 5u);
+  EXPECT_TRUE(back[15].moved_debris.front().X_WP.isApprox(moves.back().second.X_WP, 1e-12));
 }
 
 TEST(ForceAngle, SquareFootprintByHand) {

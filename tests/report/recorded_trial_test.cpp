@@ -44,6 +44,31 @@ TEST(RecordedTrial, ReadsTheTrajectoryFilesTheHarnessWrites) {
   fs::remove(file);
 }
 
+TEST(RecordedTrial, DebrisIsWhereItsLastRecordedMovePutIt) {
+  auto rows = two_rows();
+  const core::Pose X_moved = core::make_pose(core::Vec3(3, 1, 0.2), 0.1, 0.2, 0.3);
+  rows[1].moved_debris.push_back({1, X_moved});
+  const fs::path file = fs::temp_directory_path() / "crawlbench_recorded_trial_test.debris.csv";
+  std::ofstream(file) << harness::debris_track_csv(rows);
+  const auto track = read_debris_track_csv(file);
+  fs::remove(file);
+  ASSERT_EQ(track.size(), 1u);
+  EXPECT_DOUBLE_EQ(track[0].time_s, 2.0);
+  EXPECT_TRUE(track[0].pose.X_WP.isApprox(X_moved, 1e-8));
+  EXPECT_EQ(harness::debris_track_csv(two_rows()), "") << "no moves, no file";
+
+  terrain::TerrainMesh terrain;
+  terrain.loose_pieces.resize(2);
+  terrain.loose_pieces[0].X_WP = core::make_pose(core::Vec3(1, 0, 0.05), 0, 0, 0);
+  terrain.loose_pieces[1].X_WP = core::make_pose(core::Vec3(2, 0, 0.05), 0, 0, 0);
+  const auto before = debris_poses_at(terrain, track, 1.99);
+  const auto after = debris_poses_at(terrain, track, 2.0);
+  ASSERT_EQ(after.size(), 2u);
+  EXPECT_TRUE(before[1].isApprox(terrain.loose_pieces[1].X_WP)) << "at its start until it moved";
+  EXPECT_TRUE(after[1].isApprox(track[0].pose.X_WP));
+  EXPECT_TRUE(after[0].isApprox(terrain.loose_pieces[0].X_WP));
+}
+
 TEST(RecordedTrial, InterpolatesBetweenRowsAndWrapsYaw) {
   const auto rows = two_rows();
   const auto mid = state_at(rows, 1.5);

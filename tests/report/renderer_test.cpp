@@ -80,6 +80,38 @@ TEST_F(RendererTest, RobotAppearsWhereItsPosePutsItAndMovesWithIt) {
   EXPECT_GT(ground[0], ground[2] + 20);
 }
 
+TEST_F(RendererTest, LooseDebrisIsDrawnWhereItsPoseIs) {
+  // A 0.3 m cube beside the step, then the same cube drawn 1 m further along +x.
+  terrain::LoosePiece cube;
+  for (int i = 0; i < 8; ++i) {
+    cube.vertices_P.push_back(
+        core::Vec3((i & 1) ? 0.15 : -0.15, (i & 2) ? 0.15 : -0.15, (i & 4) ? 0.15 : -0.15));
+  }
+  cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  cube.X_WP = core::make_pose(core::Vec3(0.0, -1.0, 0.15), 0, 0, 0);
+  mesh.loose_pieces.push_back(cube);
+  SceneRenderer renderer(sensors::make_embree_device(), mesh, model);
+  harness::TrajectoryRow row;
+  row.p_WR = core::Vec3(-2.0, 1.0, 0.085);  // out of the way
+  const Camera camera = orbit_camera(core::Vec3(0.5, -1.0, 0.1), 3.5, core::kPi / 2, 0.3);
+  // Debris is (150, 130, 110) times its shading; sand (200, 186, 156) has other ratios.
+  auto debris_grey = [](int r, int g, int b) {
+    return r > 40 && g > 0.83 * r && g < 0.90 * r && b > 0.68 * r && b < 0.76 * r;
+  };
+  const auto X_WL = link_poses_W(model, row);
+  const RgbImage at_start = renderer.render(camera, X_WL, 240, 160);
+  std::vector<core::Pose> X_WP = {core::make_pose(core::Vec3(1.0, -1.0, 0.15), 0, 0, 0)};
+  const RgbImage moved = renderer.render(camera, X_WL, 240, 160, 1, X_WP);
+  const Blob a = find(at_start, debris_grey), b = find(moved, debris_grey);
+  ASSERT_GT(a.count, 50);
+  ASSERT_GT(b.count, 50);
+  const double px_per_m = 160 / (2 * 3.5 * std::tan(core::deg_to_rad(20)));
+  EXPECT_NEAR(b.x - a.x, 1.0 * px_per_m, 0.25 * px_per_m);
+  EXPECT_THROW(renderer.render(camera, X_WL, 240, 160, 1, std::vector<core::Pose>(2)),
+               std::invalid_argument);
+}
+
 TEST_F(RendererTest, RaisedFlipperIsDrawnHigher) {
   harness::TrajectoryRow row;
   row.p_WR = core::Vec3(0.0, 0.0, 0.085);
