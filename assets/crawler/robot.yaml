@@ -38,6 +38,14 @@ belt_speed_limit_mps: 1.0   # |belt speed| cap, > 0
 # Belt speeds follow a new command at most this fast, m/s^2, > 0 (a drive motor's acceleration;
 # 2 m/s^2 needs 94 N of the ~370 N the belts can pull, so starts do not spin the belts).
 belt_acceleration_limit_mps2: 2.0
+# Largest force one side's drive pushes its belts with (main and flipper belts together), N, > 0:
+# the stall force of its motor at the belt (160 N m at a 0.08 m sprocket). Rigid contacts can
+# squeeze a belt jammed between rubble pieces without limit, and the belts then drove with the
+# friction of that squeeze (100 kW, and the joints' Baumgarte terms launched the robot; issue 17).
+# 2000 N a side is 4.3 times the robot's weight in all: on flat ground friction gives less
+# (~690 N at mu 1.5); flippers pressing on a step edge need short pushes above 1200 N (at 1200 N
+# the nominal LiDAR oblique-step climb tipped over).
+belt_force_limit_N: 2000
 
 # Flipper joints in the order LF, LB, RF, RB. Positive angles raise the tip.
 flipper_joints: [lf_joint, lb_joint, rf_joint, rb_joint]

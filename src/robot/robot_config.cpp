@@ -50,6 +50,7 @@ RobotConfig read_robot_config(const core::ConfigNode& node) {
   node.read("belt_speed_limit_mps", config.belt_speed_limit_mps, core::Range::positive());
   node.read("belt_acceleration_limit_mps2", config.belt_acceleration_limit_mps2,
             core::Range::positive());
+  node.read("belt_force_limit_N", config.belt_force_limit_N, core::Range::positive());
   std::vector<std::string> joints;
   node.read("flipper_joints", joints);
   if (node.has("flipper_joints")) {

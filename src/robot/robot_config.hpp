@@ -55,6 +55,10 @@ struct RobotConfig {
   double belt_speed_limit_mps = 1.0;  ///< |belt speed| cap, m/s, > 0
   /// Belt speeds follow commands at most this fast (the drive motors' acceleration), m/s^2, > 0.
   double belt_acceleration_limit_mps2 = 2.0;
+  /// Largest force one side's drive pushes its belts with, N, > 0 (its motor's stall torque at
+  /// the sprocket): the belt points of a side share it, so a belt jammed between pieces cannot
+  /// drive with the friction of an unbounded squeeze.
+  double belt_force_limit_N = 2000.0;
   /// Flipper joints LF, LB, RF, RB (positive angle raises the tip).
   std::array<std::string, 4> flipper_joints = {"lf_joint", "lb_joint", "rf_joint", "rb_joint"};
   /// Symmetric flipper joint limit overriding the URDF's, rad; 0 = use the URDF limits.

@@ -136,6 +136,7 @@ struct BeltPoint {
   BeltRows rows;
   double speed_mps = 0.0;
   double sign = 1.0;  // +1: the robot is the manifold's body 0
+  int side = 0;       // the belt side (0 left, 1 right) whose drive moves it
 };
 
 /// Simulation islands joined by touching contacts only. Bullet's own manager joins every pair
@@ -256,6 +257,7 @@ struct World::Impl {
   void build_robot(const core::Pose& X_WR, const std::array<double, 4>& q0);
   void build_terrain(const terrain::TerrainMesh& terrain);
   void prepare_contacts();
+  void limit_belt_drive_force();
   void build_edge_info();
   void fix_internal_edge(btManifoldPoint& cp, bool terrain_is_a) const;
   void collect_contacts();
@@ -771,8 +773,35 @@ void World::Impl::prepare_contacts() {
       cp.m_contactMotion2 = sign * u.dot(d2);
       cp.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
       cp.m_combinedFriction = config.belt_friction;
-      belt_points.push_back({&cp, rows, contact.belt_speed_mps, sign});
+      belt_points.push_back({&cp, rows, contact.belt_speed_mps, sign, info->side});
     }
+  }
+  limit_belt_drive_force();
+}
+
+// A side's drive pushes its belts with at most RobotConfig::belt_force_limit_N. The solver bounds
+// each belt row by mu N of its own point only, so a belt squeezed between two pieces (a squeeze
+// rigid contacts leave undetermined, and warm starting keeps) could drive with any force. The
+// rows along the belt of a side whose friction capacity, from last step's normal impulses,
+// exceeds the limit are shortened by limit / capacity: a row of length s applies s times its
+// impulse, so the side's drive force stays within the limit (the cross rows are passive friction
+// and keep mu N).
+void World::Impl::limit_belt_drive_force() {
+  std::array<double, 2> normal_impulse = {0, 0};
+  for (const BeltPoint& b : belt_points) normal_impulse[b.side] += b.point->m_appliedImpulse;
+  std::array<double, 2> scale = {1, 1};
+  const double limit_Ns = model.config.belt_force_limit_N * config.dt_s;
+  for (int side = 0; side < 2; ++side) {
+    const double capacity_Ns = config.belt_friction * normal_impulse[side];
+    if (capacity_Ns > limit_Ns) scale[side] = limit_Ns / capacity_Ns;
+  }
+  for (const BeltPoint& b : belt_points) {
+    const double s = scale[b.side];
+    if (s >= 1.0) continue;
+    btManifoldPoint& cp = *b.point;
+    cp.m_lateralFrictionDir1 *= s;
+    cp.m_contactMotion1 *= s;
+    cp.m_appliedImpulseLateral1 /= s;
   }
 }
 

@@ -30,6 +30,37 @@ TEST(World, FlatGroundSpeed) {
   EXPECT_NEAR(world.X_WR().translation().y(), 0.0, 0.01);
 }
 
+// A start at full speed, with the belt acceleration limit out of the way: the belts accelerate
+// the robot with what friction gives (mu g), unless the drive's force limit is lower.
+double launch_acceleration(double belt_force_limit_N) {
+  robot::RobotModel model = crawler();
+  model.config.belt_acceleration_limit_mps2 = 1000.0;
+  model.config.belt_force_limit_N = belt_force_limit_N;
+  PhysicsConfig config;
+  config.belt_friction = 1.0;
+  World world(model, testing::flat(), config, start_pose(-2.0));
+  world.advance(0.5);  // settle
+  world.set_velocity_command(1.0, 0.0);
+  world.advance(0.002);  // the contacts carry the new speed's impulses from here on
+  const double v0 = world.twist().v_W.x();
+  world.advance(0.03);
+  return (world.twist().v_W.x() - v0) / 0.03;
+}
+
+TEST(World, TheBeltDriveForceLimitCapsTraction) {
+  const double mass_kg = [] {
+    PhysicsConfig config;
+    return World(crawler(), testing::flat(), config, start_pose()).robot_mass_kg();
+  }();
+  const double unlimited = launch_acceleration(1e6);
+  const double limited = launch_acceleration(100.0);
+  std::printf(
+      "launch acceleration %.2f m/s^2 (mu g = 9.81), with 100 N a side %.2f (2F/m = %.2f)\n",
+      unlimited, limited, 200.0 / mass_kg);
+  EXPECT_GT(unlimited, 0.7 * 9.81) << "friction-limited: mu g";
+  EXPECT_NEAR(limited, 200.0 / mass_kg, 0.15 * 200.0 / mass_kg) << "two sides of 100 N";
+}
+
 TEST(World, ZeroCommandDoesNotCreep) {
   PhysicsConfig config;
   World world(crawler(), testing::flat(), config, start_pose());
