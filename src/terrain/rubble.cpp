@@ -98,6 +98,22 @@ bool column(const Convex& c, double x, double y, double& lo, double& hi) {
   return lo <= hi + kInsideSlack;
 }
 
+// Where the x-y projections of segments a-b and c-d cross: the parameters (t along a-b, u along
+// c-d), both in [0, 1]; none when they are parallel or do not meet.
+std::optional<std::pair<double, double>> crossing_xy(const Vec3& a, const Vec3& b, const Vec3& c,
+                                                     const Vec3& d) {
+  const double r_x = b.x() - a.x(), r_y = b.y() - a.y();
+  const double s_x = d.x() - c.x(), s_y = d.y() - c.y();
+  const double denom = r_x * s_y - r_y * s_x;
+  if (std::abs(denom) < 1e-14) return std::nullopt;
+  const double w_x = c.x() - a.x(), w_y = c.y() - a.y();
+  const double t = (w_x * s_y - w_y * s_x) / denom;
+  if (t < 0 || t > 1) return std::nullopt;
+  const double u = (w_x * r_y - w_y * r_x) / denom;
+  if (u < 0 || u > 1) return std::nullopt;
+  return std::pair{t, u};
+}
+
 // As column, and the vertical components of the (unit) normals of the faces that bound the
 // line there: up_lo of the bottom face (pointing down, so up_lo = -n_z), up_hi of the top face.
 // Where two faces meet (an edge, a vertex) the flatter counts.
@@ -156,20 +172,14 @@ void for_each_arrangement_point(const Convex& P, const Convex& Q, Visit&& visit)
         std::max(a.y(), b.y()) < P.y0 || std::min(a.y(), b.y()) > P.y1) {
       continue;
     }
-    const double r_x = b.x() - a.x(), r_y = b.y() - a.y();
     for (const auto& [pa, pb] : P.edges) {
       const Vec3& c = P.vertices[pa];
       const Vec3& d = P.vertices[pb];
-      const double s_x = d.x() - c.x(), s_y = d.y() - c.y();
-      const double denom = r_x * s_y - r_y * s_x;
-      if (std::abs(denom) < 1e-14) continue;
-      const double w_x = c.x() - a.x(), w_y = c.y() - a.y();
-      const double t = (w_x * s_y - w_y * s_x) / denom;
-      if (t < 0 || t > 1) continue;
-      const double u = (w_x * r_y - w_y * r_x) / denom;
-      if (u < 0 || u > 1) continue;
+      const auto crossing = crossing_xy(a, b, c, d);
+      if (!crossing) continue;
+      const auto [t, u] = *crossing;
       const Vec3 n = (b - a).cross(d - c);
-      visit(a.x() + t * r_x, a.y() + t * r_y, c.z() + u * (d.z() - c.z()),
+      visit(a.x() + t * (b.x() - a.x()), a.y() + t * (b.y() - a.y()), c.z() + u * (d.z() - c.z()),
             a.z() + t * (b.z() - a.z()), std::abs(n.z()) / n.norm());
     }
   }
@@ -214,20 +224,14 @@ double lift_onto(const Convex& P, const Convex& Q, double best) {
         std::max(a.y(), b.y()) < P.y0 || std::min(a.y(), b.y()) > P.y1) {
       continue;
     }
-    const double r_x = b.x() - a.x(), r_y = b.y() - a.y();
     for (size_t k = 0; k < n_edges; ++k) {
       const auto& [pa, pb] = P.edges[all_edges ? k : near_edges[k]];
       const Vec3& c = P.vertices[pa];
       const Vec3& d = P.vertices[pb];
       if (std::max(a.z(), b.z()) - std::min(c.z(), d.z()) <= best) continue;
-      const double s_x = d.x() - c.x(), s_y = d.y() - c.y();
-      const double denom = r_x * s_y - r_y * s_x;
-      if (std::abs(denom) < 1e-14) continue;
-      const double w_x = c.x() - a.x(), w_y = c.y() - a.y();
-      const double t = (w_x * s_y - w_y * s_x) / denom;
-      if (t < 0 || t > 1) continue;
-      const double u = (w_x * r_y - w_y * r_x) / denom;
-      if (u < 0 || u > 1) continue;
+      const auto crossing = crossing_xy(a, b, c, d);
+      if (!crossing) continue;
+      const auto [t, u] = *crossing;
       best = std::max(best, (a.z() + t * (b.z() - a.z())) - (c.z() + u * (d.z() - c.z())));
     }
   }

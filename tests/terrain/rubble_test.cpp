@@ -68,9 +68,9 @@ std::vector<Part> parts_of(const TerrainMesh& mesh) {
   return parts;
 }
 
-// Highest surface of `part` at (x, y) not above z (a downward ray from z); -inf if none.
-double support_below(const TerrainMesh& mesh, const Part& part, double x, double y, double z) {
-  double best = -std::numeric_limits<double>::infinity();
+// Heights at (x, y) of the triangles of `part` that lie over that point.
+std::vector<double> surface_heights(const TerrainMesh& mesh, const Part& part, double x, double y) {
+  std::vector<double> heights;
   for (size_t k : part.triangles) {
     const auto& t = mesh.triangles[k];
     const Vec3& a = mesh.vertices_W[t[0]];
@@ -82,7 +82,15 @@ double support_below(const TerrainMesh& mesh, const Part& part, double x, double
     const double l1 = ((c.x() - x) * (a.y() - y) - (c.y() - y) * (a.x() - x)) / area;
     const double l2 = 1 - l0 - l1;
     if (l0 < -1e-12 || l1 < -1e-12 || l2 < -1e-12) continue;
-    const double h = l0 * a.z() + l1 * b.z() + l2 * c.z();
+    heights.push_back(l0 * a.z() + l1 * b.z() + l2 * c.z());
+  }
+  return heights;
+}
+
+// Highest surface of `part` at (x, y) not above z (a downward ray from z); -inf if none.
+double support_below(const TerrainMesh& mesh, const Part& part, double x, double y, double z) {
+  double best = -std::numeric_limits<double>::infinity();
+  for (double h : surface_heights(mesh, part, x, y)) {
     if (h <= z + 1e-7) best = std::max(best, h);
   }
   return best;
@@ -91,18 +99,7 @@ double support_below(const TerrainMesh& mesh, const Part& part, double x, double
 // Lowest surface of `part` at (x, y) not below z (an upward ray from z); +inf if none.
 double lowest_above(const TerrainMesh& mesh, const Part& part, double x, double y, double z) {
   double best = std::numeric_limits<double>::infinity();
-  for (size_t k : part.triangles) {
-    const auto& t = mesh.triangles[k];
-    const Vec3& a = mesh.vertices_W[t[0]];
-    const Vec3& b = mesh.vertices_W[t[1]];
-    const Vec3& c = mesh.vertices_W[t[2]];
-    const double area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-    if (std::abs(area) < 1e-14) continue;
-    const double l0 = ((b.x() - x) * (c.y() - y) - (b.y() - y) * (c.x() - x)) / area;
-    const double l1 = ((c.x() - x) * (a.y() - y) - (c.y() - y) * (a.x() - x)) / area;
-    const double l2 = 1 - l0 - l1;
-    if (l0 < -1e-12 || l1 < -1e-12 || l2 < -1e-12) continue;
-    const double h = l0 * a.z() + l1 * b.z() + l2 * c.z();
+  for (double h : surface_heights(mesh, part, x, y)) {
     if (h >= z - 1e-7) best = std::min(best, h);
   }
   return best;
