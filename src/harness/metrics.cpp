@@ -252,10 +252,10 @@ void MetricsObserver::record(const StepSample& s, const core::RollPitchYaw& rpy)
   row.joint_angle_rad = s.joint_angle_rad;
   row.joint_target_rad = s.joint_target_rad;
   row.mode = s.mode;
-  if (recorded_debris_W_.size() != s.loose_piece_poses_W.size()) {
+  if (trajectory_.empty()) {
     recorded_debris_W_ = s.loose_piece_poses_W;  // the first row: where the pieces start
   } else {
-    for (size_t i = 0; i < s.loose_piece_poses_W.size(); ++i) {
+    for (size_t i = 0; i < std::min(s.loose_piece_poses_W.size(), recorded_debris_W_.size()); ++i) {
       const core::Pose& X_now = s.loose_piece_poses_W[i];
       core::Pose& X_last = recorded_debris_W_[i];
       const double moved_m = (X_now.translation() - X_last.translation()).norm();

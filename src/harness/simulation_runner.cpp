@@ -317,8 +317,8 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
       on_tick_ ? dynamic_cast<const control::BuiltinController*>(controller.get()) : nullptr;
   const int steps_per_tick =
       std::max(1, static_cast<int>(std::lround(1.0 / setup.control_rate_hz / world.dt_s())));
-  std::vector<core::Pose> X_WL;  // link poses, reused every tick and step
-  const bool has_loose_debris = !world.loose_piece_poses_W().empty();
+  std::vector<core::Pose> X_WL;    // link poses, reused every tick and step
+  std::vector<core::Pose> pieces;  // loose pieces' poses, reused every tick
   StepSample sample;  // reused every step: no allocation in the loop once contacts have grown
   api::TickOutput output{};
   control::FlipperArray joint_targets{};
@@ -334,8 +334,7 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
       // One control tick (§4.1): sensors, map source, controller, command.
       const double t = world.time_s();
       const core::Pose X_WR = world.X_WR();
-      const std::vector<core::Pose> pieces =
-          debris.empty() ? std::vector<core::Pose>{} : world.loose_piece_poses_W();
+      world.loose_piece_poses_W(pieces);
       debris.set_poses(pieces);
       if (scene) {
         world.link_poses_W(X_WL);
@@ -403,9 +402,7 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
           sample.joint_velocity_radps[f] = state[f].velocity_radps;
         }
         sample.mode = mode;
-        if (context.record_trajectory && has_loose_debris) {
-          sample.loose_piece_poses_W = world.loose_piece_poses_W();
-        }
+        if (context.record_trajectory) world.loose_piece_poses_W(sample.loose_piece_poses_W);
         sample.contacts.clear();
         for (const sim::Contact& c : world.contacts()) {
           sample.contacts.push_back(

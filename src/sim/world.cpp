@@ -1081,11 +1081,16 @@ void World::link_poses_W(std::vector<core::Pose>& X) const {
 }
 
 std::vector<core::Pose> World::loose_piece_poses_W() const {
-  std::vector<core::Pose> X;
-  for (size_t k = 0; k < impl_->loose_bodies.size(); ++k) {
-    X.push_back(to_pose(impl_->loose_bodies[k]->getWorldTransform()) * impl_->loose_X_BodyP[k]);
+  std::vector<core::Pose> X_WP;
+  loose_piece_poses_W(X_WP);
+  return X_WP;
+}
+
+void World::loose_piece_poses_W(std::vector<core::Pose>& X_WP) const {
+  X_WP.resize(impl_->loose_bodies.size());
+  for (size_t k = 0; k < X_WP.size(); ++k) {
+    X_WP[k] = to_pose(impl_->loose_bodies[k]->getWorldTransform()) * impl_->loose_X_BodyP[k];
   }
-  return X;
 }
 
 const std::vector<Contact>& World::contacts() const { return impl_->contacts; }

@@ -104,6 +104,8 @@ class World {
   void link_poses_W(std::vector<core::Pose>& X_WL) const;
   /// Poses of the terrain's loose pieces in W (frame P of each LoosePiece).
   std::vector<core::Pose> loose_piece_poses_W() const;
+  /// The same into a caller's buffer (resized to the piece count), for per-step loops.
+  void loose_piece_poses_W(std::vector<core::Pose>& X_WP) const;
   /// Robot contacts of the last step.
   const std::vector<Contact>& contacts() const;
   /// Current left and right belt speeds, m/s (they follow the command at the belt
