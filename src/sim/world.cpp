@@ -143,7 +143,9 @@ struct BeltPoint {
 /// whose broadphase boxes overlap, and the broadphase pads them by 5 cm: on a rubble field the
 /// loose pieces then chain into one island with the robot, which never sleeps, so no piece
 /// could sleep either (light rubble ran at 0.44x real time, 9x slower than with static pieces).
-/// A piece that only lies near another, or near the robot, is not moved by it.
+/// A piece that only lies near another, or near the robot, is not moved by it. This needs the
+/// dispatcher's m_deterministicOverlappingPairs (set in World::Impl::build), so that islands
+/// take no manifold without contact points: one would join two islands Bullet assumes apart.
 class ContactIslandManager final : public btSimulationIslandManager {
  public:
   void updateActivationState(btCollisionWorld* world, btDispatcher* dispatcher) override {
@@ -278,6 +280,13 @@ void World::Impl::build(const terrain::TerrainMesh& terrain, const core::Pose& X
   world = std::make_unique<DynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
                                           collision_config.get(), this);
   world->setGravity(btVector3(0, 0, -config.gravity_mps2));
+  // Island building leaves out manifolds without contact points (Bullet does so under this
+  // flag, which also sorts the pairs by their objects' ids). ContactIslandManager joins only
+  // touching bodies, and Bullet's solver takes every body of an island's manifolds into the
+  // island's batch: an empty manifold between two islands solved in separate batches put a body
+  // into both, and each batch applied gravity to it again (a free-falling cube beside others
+  // fell at 1.9 g; a pile of loose rubble gained 15 J in 0.2 s).
+  world->getDispatchInfo().m_deterministicOverlappingPairs = true;
   btContactSolverInfo& info = world->getSolverInfo();
   info.m_numIterations = config.solver_iterations;
   info.m_erp = config.erp;

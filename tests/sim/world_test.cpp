@@ -361,6 +361,41 @@ TEST(World, PushesLoosePieces) {
   EXPECT_GT((world.loose_piece_poses_W()[0].translation() - box.X_WP.translation()).norm(), 0.05);
 }
 
+TEST(World, LoosePiecesFallAtG) {
+  // 144 loose cubes dropped from 1 m in a 12 x 12 grid, 2 cm apart: near enough that the
+  // broadphase pairs neighbours, yet never touching, so each cube is its own simulation island,
+  // and enough pairs that Bullet solves the islands in several batches. Every cube falls at g:
+  // after 0.3 s it has dropped g t^2 / 2 (within the semi-implicit Euler step's g dt t / 2).
+  // The first island manager let a pair's empty contact manifold pull a cube into its
+  // neighbour's batch as well as its own, which applied gravity to it twice or more a step (a
+  // pile of loose rubble gained 15 J in 0.2 s, medium rubble trial 98 of the study).
+  PhysicsConfig config;
+  terrain::TerrainMesh terrain = testing::flat();
+  const double h = 0.05, pitch = 2 * h + 0.02;
+  for (int i = 0; i < 144; ++i) {
+    terrain::LoosePiece box;
+    for (int k = 0; k < 8; ++k) {
+      box.vertices_P.emplace_back((k & 1) ? h : -h, (k & 2) ? h : -h, (k & 4) ? h : -h);
+    }
+    box.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                     {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+    box.X_WP = core::make_pose(core::Vec3(2.0 + pitch * (i % 12), pitch * (i / 12), 1.0), 0, 0, 0);
+    box.mass_kg = 2.0;
+    terrain.loose_pieces.push_back(box);
+  }
+  World world(crawler(), terrain, config, start_pose());
+  const double t = 0.3;
+  world.advance(t);
+  const double g = config.gravity_mps2;
+  const std::vector<core::Pose> X_WP = world.loose_piece_poses_W();
+  for (size_t i = 0; i < X_WP.size(); ++i) {
+    EXPECT_NEAR(1.0 - X_WP[i].translation().z(), 0.5 * g * t * t, 0.5 * g * config.dt_s * t + 1e-9)
+        << "cube " << i;
+  }
+  // Free fall: the audit sees no energy gain.
+  EXPECT_LT(world.energy_audit().largest_injection_J(), 1e-3);
+}
+
 TEST(World, TerrainSeamsDoNotKickTheRobot) {
   // The ramp mesh has a seam between coplanar triangles at x = -0.32. Without the internal-edge
   // fix the tracks crossing it got normals tilted 68 deg backwards and the robot yawed 0.015 rad.
