@@ -17,11 +17,12 @@ Belts are convex pieces (OBJ meshes) of a "stadium" prism: a track is split into
 flipper into 2, because Bullet keeps at most 4 contact points per piece and terrain. Their side
 edges are chamfered at 45 degrees (CHAMFER): a piece of debris beside a track or a flipper meets a
 slope that lifts the belt on to it or slides it aside, not a square edge that hooks it (issue 17).
-The chassis between the tracks is a convex prism (CHASSIS_PROFILE) whose bottom stands 6.8 cm
-above flat ground, with its nose and tail bevelled up to the pulley axes: what the belts pass
-over passes under it, and what is taller meets a 24 degree slope below the axle that the robot
-rides up, never a wall (the first chassis was a box reaching down to 3.4 cm, whose vertical
-front snagged on 3 cm debris).
+The chassis between the tracks is a convex prism (CHASSIS_PROFILE) whose bottom stands 1 cm above
+the pulley axes, 9.2 cm above flat ground: whatever passes under the pulleys passes under the
+chassis, with the body pitched up to 4 degrees, and its nose and tail are bevelled up from there so
+that what is taller meets a 22 degree slope the robot rides up, never a wall (the first chassis was
+a box reaching down to 3.4 cm, whose vertical front snagged on 3 cm debris; the second's bottom at
+6.8 cm high-centred the baselines on pieces of 7.3-8.2 cm, below the axles, issue 17).
 Flippers are constant radius r_p along their length (the paper's controller models the swept
 volume of a flipper as a cylinder of radius r_p, Eq. 1), so the controller's model is exact.
 Inertias come from the solid geometry at uniform density (numerical integration below).
@@ -43,12 +44,12 @@ SEG = 40             # polygon segments per full circle
 M_BASE, M_TRACK, M_FLIP = 5.0, 15.0, 3.0
 CHAMFER = 0.012      # 45-degree chamfer of every belt's side edges, m
 # Chassis: a prism across y (|y| <= CHASSIS_HALF_Y, between the tracks) over this convex
-# profile in (x, z) of R, counter-clockwise. The bottom at z = -0.014 is 0.068 m above flat
-# ground (R is r_p = 0.082 above it); the bevels rise 0.044 m over 0.10 m (24 degrees) from
-# x = +-0.15 to the ends at x = +-0.25, z = 0.03, below the pulley axes (z = 0); the top stays
-# at z = 0.09 where the LiDAR mast stands (LIDAR_Z).
-CHASSIS_PROFILE = [(-0.15, -0.014), (0.15, -0.014), (0.25, 0.03), (0.25, 0.09), (-0.25, 0.09),
-                   (-0.25, 0.03)]
+# profile in (x, z) of R, counter-clockwise. The bottom at z = +0.01 is 0.092 m above flat ground
+# (R is r_p = 0.082 above it), 1 cm above the pulley axes (z = 0); the bevels rise 0.04 m over
+# 0.10 m (22 degrees) from x = +-0.15 to the ends at x = +-0.25, z = 0.05; the top stays at
+# z = 0.09 where the LiDAR mast stands (LIDAR_Z).
+CHASSIS_PROFILE = [(-0.15, 0.01), (0.15, 0.01), (0.25, 0.05), (0.25, 0.09), (-0.25, 0.09),
+                   (-0.25, 0.05)]
 CHASSIS_HALF_Y = 0.12
 LIDAR_Z = 0.15       # LiDAR origin in R: 0.06 above the chassis top
 EFFORT, VELOCITY = 100.0, 1.5        # N m, rad/s (see robot.yaml for the motor they stand for)

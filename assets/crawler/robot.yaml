@@ -9,13 +9,14 @@
 # - belt side edges chamfered 45 deg by 0.012 m: debris beside a belt meets a slope that lifts
 #   the belt on to it or slides it aside instead of a square edge that hooks it (on rubble the
 #   first slice's flippers caught pieces on their side plates for 5-17 s);
-# - chassis between the tracks (5 kg): its bottom 0.068 m above flat ground (the first slice's
-#   box reached down to 0.034 m and its vertical front snagged on 3 cm debris in 23 of 32
-#   stuck rubble trials), bevelled at 24 deg from x = +-0.15 m up to the ends at x = +-0.25 m,
-#   0.03 m above the axles: what passes under the pulleys passes under the chassis, taller
-#   debris between the tracks meets a slope the robot rides up, not a wall below the axle.
-#   Its top stays at 0.09 m above the axles, the LiDAR 0.06 m above it (0.15 m): the sensor
-#   sees what it saw before.
+# - chassis between the tracks (5 kg): its bottom 0.01 m above the pulley axes, 0.092 m above
+#   flat ground, so what passes under the pulleys passes under the chassis even with the body
+#   pitched 4 deg (the first slice's box reached down to 0.034 m and its vertical front snagged
+#   on 3 cm debris in 23 of 32 stuck rubble trials; a bottom at 0.068 m still high-centred the
+#   baselines on pieces of 7.3-8.2 cm, below the axles); bevelled at 22 deg from x = +-0.15 m up
+#   to the ends at x = +-0.25 m, 0.05 m above the axles, so taller debris between the tracks
+#   meets a slope the robot rides up, not a wall. Its top stays at 0.09 m above the axles, the
+#   LiDAR 0.06 m above it (0.15 m): the sensor sees what it saw before.
 kind: robot
 urdf: crawler.urdf          # relative to this file
 
