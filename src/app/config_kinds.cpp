@@ -23,15 +23,27 @@ std::function<void(const core::ConfigNode&)> reading(Reader reader) {
   };
 }
 
-// A suite: includes merged, terrains resolved, then the first trial of every scenario read as
-// the physics runner would read it, so a bad terrain or controller block is found now.
+// A suite: includes merged, terrains resolved, then the first trial of every grid point read
+// as the physics runner would read it (its terrain and robot files loaded), so a bad value at
+// any grid point, or a file that cannot be read, is found now. Every failing trial is reported.
 void check_suite_file(const std::filesystem::path& file) {
   const harness::SuiteSpec suite = harness::read_suite_file(file);
+  const std::filesystem::path suite_dir = std::filesystem::absolute(suite.file).parent_path();
+  core::Diagnostics problems;
   for (const harness::TrialRef& ref : harness::expand_trials(suite, {})) {
-    if (ref.index != 0) continue;
-    harness::check_trial_setup(harness::make_trial(suite, ref),
-                               std::filesystem::absolute(suite.file).parent_path());
+    if (ref.index >= suite.scenarios.at(ref.scenario).grid_points) continue;
+    try {
+      harness::check_trial_setup(harness::make_trial(suite, ref), suite_dir);
+    } catch (const core::ConfigError& e) {
+      for (const core::Diagnostic& d : e.diagnostics().kept()) problems.add(d);
+    } catch (const core::InputError& e) {
+      core::Diagnostic d;
+      d.where.file = suite.file.string();
+      d.message = e.what();  // names the trial
+      problems.add(d);
+    }
   }
+  if (!problems.empty()) throw core::ConfigError(problems);
 }
 
 }  // namespace

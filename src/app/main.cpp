@@ -18,7 +18,8 @@ namespace {
 
 constexpr const char* kExitCodes =
     "Exit codes: 0 ok; 1 a gate rule or success criterion failed; 2 bad usage or bad input "
-    "(config, file, option); 3 internal error.";
+    "(config, file, option); 3 internal error; 130 interrupted (SIGINT: what finished is "
+    "recorded, --resume continues).";
 
 }  // namespace
 

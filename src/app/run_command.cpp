@@ -53,8 +53,10 @@ void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactor
   command->add_option("-j,--jobs", options->jobs, "Parallel workers (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   command->add_flag("--list", options->list, "Print the expanded trials and run nothing");
-  command->add_option("--filter", options->selection.filter,
-                      "Run only scenarios or trial ids matching this glob (e.g. 'step_*')");
+  command->add_option(
+      "--filter", options->selection.filter,
+      "Run only the scenarios or trial ids matching these fnmatch globs (*, ?, [...]), "
+      "comma-separated, e.g. 'step_*,stairs#[0-4]'; matching nothing is an error (exit 2)");
   command
       ->add_option("--trials", *trials,
                    "Repetitions per scenario (grid point), overriding the suite's")

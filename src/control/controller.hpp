@@ -64,6 +64,10 @@ struct BodyPoseTarget {
   double raw_pitch_rad = 0.0;           ///< θ' before smoothing, rad
 };
 
+/// Map reads behind ReferencePoints: the centre and four reference points in the reference
+/// layer (Eq. 14) and the four in the Gauss-2 layer (Eqs. 18-19).
+inline constexpr int kReferenceReadsPerTick = 9;
+
 /// The reference points of Eq. 13 in B and the heights read at them.
 struct ReferencePoints {
   core::Vec3 center_B = core::Vec3::Zero();  ///< x, y of Eq. 12; z = h_ref there (Eq. 14), m

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <tuple>
 
@@ -289,7 +290,16 @@ void ConfigNode::read(std::string_view key, double& value, const Range& range) c
 void ConfigNode::read(std::string_view key, int& value, const Range& range) const {
   ConfigNode c = child(key);
   if (!c.exists()) return;
-  if (auto x = c.as_int(range)) value = static_cast<int>(*x);
+  const auto x = c.as_int(range);
+  if (!x) return;
+  // A value that fits the reader's int64 but not an int is refused, not wrapped.
+  if (*x < std::numeric_limits<int>::min() || *x > std::numeric_limits<int>::max()) {
+    c.error("expected an integer" +
+            (range.describe().empty() ? std::string() : " " + range.describe()) +
+            " that fits 32 bits, found " + std::to_string(*x));
+    return;
+  }
+  value = static_cast<int>(*x);
 }
 
 void ConfigNode::read(std::string_view key, int64_t& value, const Range& range) const {

@@ -25,6 +25,9 @@ enum class ExitCode : int {
   kCriterionFailed = 1,  ///< a gate rule or success criterion failed
   kBadInput = 2,         ///< bad usage, a bad config or an unreadable file
   kInternalError = 3,    ///< a bug or an unexpected failure inside crawlbench
+  /// Interrupted (SIGINT): what finished is recorded and summarised; --resume continues.
+  /// 128 + SIGINT, the shell's convention for a process ended by that signal.
+  kInterrupted = 130,
 };
 
 }  // namespace crawlbench::core

@@ -121,6 +121,9 @@ json group_stats(const std::vector<const json*>& group, const StatisticsConfig& 
                             {"max", number(percentile(injected, 100))}};
   g["trials_with_nonphysical_events"] = static_cast<int>(
       std::count_if(nonphysical.begin(), nonphysical.end(), [](double v) { return v > 0; }));
+  const auto missing = metric_values(group, "map_missing_read_share");
+  g["map_missing_read_share"] = {{"mean", number(mean(missing))},
+                                 {"max", number(percentile(missing, 100))}};
   g["mode_switches"] = {{"mean", number(mean(metric_values(group, "mode_switches")))}};
   g["min_stability_angle_rad"] = {
       {"p05", number(percentile(metric_values(group, "min_stability_angle_rad"), 5))}};

@@ -226,6 +226,14 @@ void MetricsObserver::end(Outcome outcome, std::string message) {
 
 void MetricsObserver::fail(const std::string& message) { end(Outcome::kError, message); }
 
+void MetricsObserver::map_reads(int missing, int total) {
+  if (total <= 0) return;
+  m_.map_missing_reads += missing;
+  map_reads_total_ += total;
+  m_.map_missing_read_share =
+      static_cast<double>(m_.map_missing_reads) / static_cast<double>(map_reads_total_);
+}
+
 void MetricsObserver::audit_energy(double largest_injection_J, int events,
                                    const std::string& first_event) {
   m_.energy_injected_J = largest_injection_J;

@@ -159,6 +159,12 @@ struct TrialMetrics {
   /// simulator's, never the controller's.
   double energy_injected_J = 0.0;
   int nonphysical_events = 0;
+  /// The controller's map reads that found no data (off the map or an empty cell), which the
+  /// paper's equations take as level ground: how many, and their share of all its reads. Only
+  /// for built-in map controllers (kanazawa2025: the 9 reads of Eqs. 13-14 a tick); absent for
+  /// controllers whose reads the harness cannot see.
+  int64_t map_missing_reads = 0;
+  std::optional<double> map_missing_read_share;
   size_t steps = 0;
 };
 
@@ -177,6 +183,8 @@ class MetricsObserver {
   /// the number of episodes above the tolerance and the first one in words. With any episode
   /// the outcome becomes error (naming it and the outcome it replaced), whatever it was.
   void audit_energy(double largest_injection_J, int events, const std::string& first_event);
+  /// One controller tick's map reads: `total` of them, `missing` without data.
+  void map_reads(int missing, int total);
 
   std::optional<Outcome> outcome() const { return outcome_; }
   const std::string& message() const { return message_; }
@@ -213,6 +221,7 @@ class MetricsObserver {
   double next_record_s_ = 0.0;
   std::vector<core::Pose> recorded_debris_W_;  // each loose piece's last recorded pose
   std::vector<TrajectoryRow> trajectory_;
+  int64_t map_reads_total_ = 0;  // map reads over the trial, for map_missing_read_share
 };
 
 /// The force-angle stability measure (Papadopoulos & Rey, ICRA 1996) of one configuration:

@@ -647,7 +647,7 @@ RunReport run_suite_mpi(const RunOptions& options, const RunnerFactory& factory,
   if (cancelled_elsewhere && report.exit_code == 0) {
     err << "mpi: " << cancelled_elsewhere << " trial(s) were cancelled on other ranks; run "
         << "again with --resume to finish\n";
-    report.exit_code = 130;
+    report.exit_code = static_cast<int>(core::ExitCode::kInterrupted);
   }
   return report;
 }

@@ -88,6 +88,9 @@ json metrics_json(const TrialMetrics& m) {
   j["joint_energy_J"] = number(m.joint_energy_J);
   j["energy_injected_J"] = number(m.energy_injected_J);
   j["nonphysical_events"] = m.nonphysical_events;
+  j["map_missing_reads"] = m.map_missing_reads;
+  j["map_missing_read_share"] =
+      m.map_missing_read_share ? number(*m.map_missing_read_share) : json(nullptr);
   j["steps"] = m.steps;
   return j;
 }

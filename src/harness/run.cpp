@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/error.hpp"
 #include "core/text.hpp"
 #include "core/version.hpp"
 #include "harness/aggregate.hpp"
@@ -279,7 +280,7 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
     err << "interrupted: " << report.trials_skipped + report.trials_run << " of "
         << report.trials_total << " trials recorded in " << dir.string()
         << "; run again with --resume to finish\n";
-    report.exit_code = 130;
+    report.exit_code = static_cast<int>(core::ExitCode::kInterrupted);
   } else {
     err << "results in " << dir.string() << "\n";
   }

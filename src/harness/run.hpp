@@ -50,7 +50,7 @@ struct RunOptions {
 
 /// What a run did.
 struct RunReport {
-  int exit_code = 0;  ///< 0 done; 130 interrupted (SIGINT), summary of what finished
+  int exit_code = 0;  ///< core::ExitCode: kOk done; kInterrupted (SIGINT), summary of what finished
   std::filesystem::path output_dir;
   size_t trials_total = 0;    ///< selected
   size_t trials_run = 0;      ///< finished in this invocation

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <type_traits>
+#include <variant>
 
 #include "control/api_adapter.hpp"
 #include "control/command_source.hpp"
@@ -312,9 +314,9 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
     return result_from_observer(observer, context.record_trajectory);
   }
 
-  // What a TickObserver may see of the controller's internals: only a built-in's.
-  const auto* builtin =
-      on_tick_ ? dynamic_cast<const control::BuiltinController*>(controller.get()) : nullptr;
+  // What the metrics and a TickObserver may see of the controller's internals: only a
+  // built-in's.
+  const auto* builtin = dynamic_cast<const control::BuiltinController*>(controller.get());
   const int steps_per_tick =
       std::max(1, static_cast<int>(std::lround(1.0 / setup.control_rate_hz / world.dt_s())));
   std::vector<core::Pose> X_WL;    // link poses, reused every tick and step
@@ -375,6 +377,10 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
         observer.fail(e.what());
         break;
       }
+      if (builtin != nullptr && builtin->last_output().introspection.map != nullptr) {
+        observer.map_reads(builtin->last_output().introspection.reference.missing_reads,
+                           control::kReferenceReadsPerTick);
+      }
       if (on_tick_) {
         on_tick_(TickView{trial, t, X_WR, input, output,
                           builtin ? &builtin->last_output() : nullptr, sample});
@@ -421,10 +427,48 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
   return result_from_observer(observer, context.record_trajectory);
 }
 
+namespace {
+
+bool reads_a_file(const terrain::PieceSpec& piece) {
+  return std::holds_alternative<terrain::MeshSpec>(piece) ||
+         std::holds_alternative<terrain::HeightmapSpec>(piece);
+}
+
+bool reads_a_file(const terrain::TerrainSpec& spec) {
+  if (const auto* composite = std::get_if<terrain::CompositeSpec>(&spec)) {
+    return std::any_of(composite->pieces.begin(), composite->pieces.end(),
+                       [](const terrain::PieceSpec& p) { return reads_a_file(p); });
+  }
+  return std::visit(
+      [](const auto& s) {
+        using S = std::decay_t<decltype(s)>;
+        return std::is_same_v<S, terrain::MeshSpec> || std::is_same_v<S, terrain::HeightmapSpec>;
+      },
+      spec);
+}
+
+}  // namespace
+
 void check_trial_setup(const Trial& trial, const fs::path& suite_dir) {
   auto document = core::ConfigDocument::load_string(trial.resolved_yaml, "trial " + trial.id);
   const TrialSetup setup = read_setup(document->root());
   document->finish();
+  // The files the run would load: a terrain's mesh or heightmap (read now, not only found),
+  // and the robot (robot.yaml, its URDF and meshes).
+  if (reads_a_file(setup.terrain)) {
+    core::Rng rng(trial.seed);
+    core::Rng terrain_rng = rng.stream("terrain");
+    try {
+      terrain::generate_terrain(setup.terrain, terrain_rng);
+    } catch (const std::exception& e) {
+      throw core::InputError("trial " + trial.id + ": terrain: " + e.what());
+    }
+  }
+  try {
+    robot::load_robot(resolve_data_path(setup.robot.file, suite_dir));
+  } catch (const std::exception& e) {
+    throw core::InputError("trial " + trial.id + ": robot: " + e.what());
+  }
   if (!setup.controller ||
       (!std::holds_alternative<control::PluginSpec>(setup.controller->params) &&
        !std::holds_alternative<control::ExternalSpec>(setup.controller->params))) {

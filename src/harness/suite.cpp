@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -23,6 +24,42 @@ const std::vector<std::string> kTrialKeys = {"robot",   "controller", "sensor", 
                                              "physics", "command",    "success", "metrics",
                                              "start",   "terrain"};
 constexpr int kMaxIncludeDepth = 16;
+
+/// A copy of a terrain tree whose relative `file:` paths (plain, or the values of a choice or
+/// grid) are made absolute in `dir`, the folder of the file they were written in: the trial
+/// document then names the same files from any working directory.
+YAML::Node with_absolute_files(const YAML::Node& terrain, const fs::path& dir) {
+  const auto absolute = [&dir](const YAML::Node& value) -> YAML::Node {
+    if (!value.IsScalar()) return value;
+    const fs::path path = value.Scalar();
+    if (path.empty() || path.is_absolute()) return value;
+    return YAML::Node((fs::absolute(dir) / path).lexically_normal().string());
+  };
+  YAML::Node out = deep_copy(terrain);
+  const std::function<void(YAML::Node)> visit = [&](YAML::Node node) {
+    if (node.IsSequence()) {
+      for (YAML::Node element : node) visit(element);
+      return;
+    }
+    if (!node.IsMap()) return;
+    for (auto entry : node) {
+      YAML::Node value = entry.second;
+      if (entry.first.Scalar() != "file") {
+        visit(value);
+      } else if (value.IsScalar()) {
+        node[entry.first] = absolute(value);
+      } else if (value.IsMap()) {
+        for (const char* list : {"choice", "grid"}) {
+          YAML::Node values = value[list];
+          if (!values.IsSequence()) continue;
+          for (std::size_t i = 0; i < values.size(); ++i) values[i] = absolute(values[i]);
+        }
+      }
+    }
+  };
+  visit(out);
+  return out;
+}
 
 struct Reader {
   SuiteReadOptions options;
@@ -129,7 +166,7 @@ struct Reader {
     core::ConfigNode root = document->root();
     check_distributions(root);
     document->check_unknown_keys();
-    return root.yaml();
+    return with_absolute_files(root.yaml(), document->base_directory());
   }
 
   /// One file: its own keys checked strictly, its includes merged beneath it.
@@ -181,7 +218,8 @@ struct Reader {
     for (const auto& entry : root.yaml()) {
       const std::string key = entry.first.Scalar();
       if (key == "include" || key == "kind" || key == "scenarios") continue;
-      own[key] = entry.second;
+      own[key] = key == "terrain" && entry.second.IsMap() ? with_absolute_files(entry.second, base)
+                                                          : entry.second;
     }
     YAML::Node scenarios(YAML::NodeType::Sequence);
     for (const core::ConfigNode& s : root.child("scenarios").elements()) {
@@ -207,6 +245,8 @@ struct Reader {
         const std::string terrain_name = terrain.yaml().Scalar();
         scenario["terrain"] = load_terrain(terrain, terrain_name, base);
         scenario["terrain_name"] = terrain_name;
+      } else if (terrain.exists()) {
+        scenario["terrain"] = with_absolute_files(terrain.yaml(), base);
       }
       if (!scenario_name.empty()) {
         if (scenario_where.count(scenario_name)) {
@@ -388,7 +428,35 @@ std::string trial_id(const std::string& scenario, uint64_t index) {
   return scenario + "#" + std::to_string(index);
 }
 
+namespace {
+
+/// The comma-separated patterns of a --filter, each without surrounding blanks.
+std::vector<std::string> filter_patterns(const std::string& filter) {
+  std::vector<std::string> patterns;
+  size_t begin = 0;
+  while (begin <= filter.size()) {
+    const size_t end = std::min(filter.find(',', begin), filter.size());
+    const size_t first = filter.find_first_not_of(" \t", begin);
+    const size_t last = filter.find_last_not_of(" \t", end == 0 ? 0 : end - 1);
+    if (first < end && last != std::string::npos && last >= first) {
+      patterns.push_back(filter.substr(first, last - first + 1));
+    }
+    begin = end + 1;
+  }
+  return patterns;
+}
+
+}  // namespace
+
 std::vector<TrialRef> expand_trials(const SuiteSpec& suite, const TrialSelection& selection) {
+  const std::vector<std::string> patterns = filter_patterns(selection.filter);
+  const auto selected = [&patterns](const std::string& scenario, const std::string& id) {
+    if (patterns.empty()) return true;
+    for (const std::string& p : patterns) {
+      if (glob_match(p, scenario) || glob_match(p, id)) return true;
+    }
+    return false;
+  };
   std::vector<TrialRef> all;
   for (size_t s = 0; s < suite.scenarios.size(); ++s) {
     const ScenarioSpec& scenario = suite.scenarios[s];
@@ -397,12 +465,20 @@ std::vector<TrialRef> expand_trials(const SuiteSpec& suite, const TrialSelection
     for (uint64_t i = 0; i < count; ++i) {
       TrialRef ref{s, i, trial_id(scenario.name, i)};
       if (!selection.trial_id.empty() && ref.id != selection.trial_id) continue;
-      if (!selection.filter.empty() && !glob_match(selection.filter, scenario.name) &&
-          !glob_match(selection.filter, ref.id)) {
-        continue;
-      }
+      if (!selected(scenario.name, ref.id)) continue;
       all.push_back(std::move(ref));
     }
+  }
+  if (!patterns.empty() && all.empty() && selection.trial_id.empty()) {
+    std::string names;
+    for (const ScenarioSpec& scenario : suite.scenarios) {
+      names += (names.empty() ? "" : ", ") + scenario.name;
+    }
+    throw core::InputError("--filter '" + selection.filter +
+                           "' matches no scenario or trial (patterns: fnmatch globs over "
+                           "scenario names and trial ids, comma-separated); the suite's "
+                           "scenarios: " +
+                           names);
   }
   if (!selection.trial_id.empty() && all.empty()) {
     // --trial may name a trial beyond the suite's count (e.g. one run with --trials N).

@@ -89,7 +89,9 @@ SuiteSpec read_suite_string(const std::string& text, const std::string& name,
 
 /// Which trials to run.
 struct TrialSelection {
-  std::string filter;              ///< glob over scenario names or trial ids; empty = all
+  /// fnmatch globs (*, ?, [...]) over scenario names or trial ids, several separated by commas;
+  /// empty = all. Matching nothing is an InputError.
+  std::string filter;
   std::optional<uint64_t> trials;  ///< overrides every scenario's repetitions
   std::string trial_id;            ///< exactly this trial; empty = all
   size_t shard_index = 0;          ///< this shard, in [0, shard_count)

@@ -53,9 +53,13 @@ void voxelize(const std::vector<core::Vec3>& points_B, double voxel_m, double ex
   ws.start.assign(n_columns + 1, 0);
   for (size_t k = 0; k < points_B.size(); ++k) {
     const core::Vec3& p = points_B[k];
-    const int ix = static_cast<int>(std::floor(p.x() / voxel_m + 0.5)) + half;
-    const int iy = static_cast<int>(std::floor(p.y() / voxel_m + 0.5)) + half;
-    if (ix < 0 || ix >= side || iy < 0 || iy >= side || !std::isfinite(p.z())) continue;
+    // In doubles first: a point far away (or not finite) must not reach an int cast.
+    const double fx = std::floor(p.x() / voxel_m + 0.5) + half;
+    const double fy = std::floor(p.y() / voxel_m + 0.5) + half;
+    if (!(fx >= 0 && fx < side && fy >= 0 && fy < side) || !(std::abs(p.z() / voxel_m) < 1e15)) {
+      continue;  // outside the extent, or a z no voxel index can hold (NaN, inf)
+    }
+    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
     ws.column_of[k] = static_cast<uint32_t>(ix * side + iy);
     ++ws.start[ws.column_of[k] + 1];
   }

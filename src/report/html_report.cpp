@@ -336,7 +336,8 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
     << " %]</th><th>reliability demonstrated</th><th class=\"l\">outcomes</th>"
        "<th>collisions / trial</th><th>p95 max |pitch| (°)</th><th>p95 max |roll| (°)</th>"
        "<th>p95 max tilt (°)</th><th>mean time to goal (s)</th>"
-       "<th>max energy injected (J)</th><th>non-physical trials</th></tr>\n";
+       "<th>max energy injected (J)</th><th>non-physical trials</th>"
+       "<th>map reads without data (mean %)</th></tr>\n";
   auto summary_row = [&](const std::string& name, const json& g) {
     const bool all_ok = g.value("successes", 0) == g.value("trials", -1);
     h << "<tr><td class=\"l\">" << core::escape_xml(name) << "</td><td>" << text_of(g["trials"])
@@ -349,7 +350,8 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
       << deg(at(g, {"tilt", "max_tilt_rad", "p95"})) << "</td><td>"
       << fmt(at(g, {"time_to_goal_s", "mean"}), 1) << "</td><td>"
       << fmt(at(g, {"energy_injected_J", "max"}), 2) << "</td><td>"
-      << text_of(at(g, {"trials_with_nonphysical_events"})) << "</td></tr>\n";
+      << text_of(at(g, {"trials_with_nonphysical_events"})) << "</td><td>"
+      << fmt(at(g, {"map_missing_read_share", "mean"}), 1, 100.0) << "</td></tr>\n";
   };
   if (summary.contains("scenarios")) {
     for (const json& g : summary["scenarios"]) summary_row(g.value("scenario", "?"), g);

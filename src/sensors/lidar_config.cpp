@@ -175,7 +175,11 @@ LidarConfig read_lidar_config(const core::ConfigNode& node) {
 
 void validate(const LidarConfig& config) {
   const auto problems = rule_violations(config);
-  if (!problems.empty()) throw core::InputError("LiDAR '" + config.name + "': " + problems[0]);
+  if (problems.empty()) return;
+  std::string message = "LiDAR '" + config.name + "': " + std::to_string(problems.size()) +
+                        (problems.size() == 1 ? " problem" : " problems");
+  for (const std::string& problem : problems) message += "\n  " + problem;
+  throw core::InputError(message);
 }
 
 }  // namespace crawlbench::sensors

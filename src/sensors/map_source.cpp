@@ -216,6 +216,8 @@ void AccumulatedLidarMapSource::store(StoredScan scan) {
   constexpr int64_t kMask = (int64_t{1} << 21) - 1;
   for (size_t i = 0; i < scan.points_O.size(); ++i) {
     const Vec3& p = scan.points_O[i];
+    // A point beyond the key's range (or not finite) is dropped before any integer cast.
+    if (!((p * inverse).cwiseAbs().maxCoeff() < static_cast<double>(kOffset))) continue;
     uint64_t key = 0;
     for (int k = 0; k < 3; ++k) {
       const int64_t index = static_cast<int64_t>(std::floor(p(k) * inverse)) + kOffset;

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "sim/belt_contact.hpp"
@@ -92,6 +93,26 @@ BodyEnergy body_energy(const btRigidBody& rb, double gravity) {
                        I.z() * w_local.z() * w_local.z());
   e.potential_J = m * gravity * rb.getCenterOfMassPosition().z();
   return e;
+}
+
+/// Physics steps per joint PD sample. The PD samples every k-th step, so its rate must be the
+/// physics rate over a whole k: another would run at a rate the robot file does not say.
+int joint_pd_period_steps(double rate_hz, double dt_s) {
+  const double steps = 1.0 / (rate_hz * dt_s);
+  const double whole = std::round(steps);
+  if (whole >= 1.0 && std::abs(steps - whole) <= 1e-6 * steps) return static_cast<int>(whole);
+  const double physics_hz = 1.0 / dt_s;
+  std::ostringstream message;
+  message << "robot.yaml joint_pd.rate_hz " << rate_hz << " Hz is not the physics rate ("
+          << physics_hz << " Hz, 1 / dt_s) over a whole number of steps";
+  if (steps >= 1.0) {
+    message << "; it would run at " << physics_hz / std::max(1.0, whole)
+            << " Hz; nearest: " << physics_hz / std::floor(steps) << " or "
+            << physics_hz / std::ceil(steps) << " Hz";
+  } else {
+    message << "; it is faster than the physics, at most " << physics_hz << " Hz";
+  }
+  throw core::InputError(message.str());
 }
 
 }  // namespace
@@ -300,8 +321,7 @@ void World::Impl::build(const terrain::TerrainMesh& terrain, const core::Pose& X
   build_terrain(terrain);
   build_robot(X_WR, q0);
   update_energy();  // the start: the audit measures every gain from here
-  pd_period_steps = std::max(
-      1, static_cast<int>(std::lround(1.0 / (model.config.joint_pd.rate_hz * config.dt_s))));
+  pd_period_steps = joint_pd_period_steps(model.config.joint_pd.rate_hz, config.dt_s);
 }
 
 void World::Impl::build_terrain(const terrain::TerrainMesh& terrain) {
@@ -1035,7 +1055,18 @@ void World::step() {
 }
 
 void World::advance(double duration_s) {
-  const auto n = static_cast<int64_t>(std::llround(duration_s / impl_->config.dt_s));
+  const double dt = impl_->config.dt_s;
+  if (!std::isfinite(duration_s) || duration_s < 0.0) {
+    throw std::invalid_argument(
+        "sim::World::advance: the duration must be finite and >= 0 s (got " +
+        std::to_string(duration_s) + ")");
+  }
+  const auto n = static_cast<int64_t>(std::llround(duration_s / dt));
+  if (n == 0 && duration_s > 0.0) {
+    throw std::invalid_argument("sim::World::advance: " + std::to_string(duration_s) +
+                                " s is shorter than half a physics step (" + std::to_string(dt) +
+                                " s) and would run no step");
+  }
   for (int64_t i = 0; i < n; ++i) step();
 }
 

@@ -82,7 +82,9 @@ class World {
 
   /// One physics step of config.dt_s. Throws DivergenceError (and stays diverged).
   void step();
-  /// Steps until time_s() has advanced by `duration_s` (rounded to whole steps).
+  /// Steps until time_s() has advanced by `duration_s` (rounded to whole steps). Throws
+  /// std::invalid_argument for a negative or non-finite duration, and for a positive one
+  /// shorter than half a step, which would run no step at all.
   void advance(double duration_s);
 
   double time_s() const;

@@ -15,6 +15,7 @@ namespace crawlbench {
 namespace {
 
 using testing::CommandRun;
+using testing::run_command;
 
 CommandRun run(const std::string& arguments) { return testing::run_crawlbench(arguments); }
 
@@ -132,6 +133,52 @@ TEST_F(CliTest, ValidateEmptyBinaryAndMissingFiles) {
   EXPECT_TRUE(contains(r.output, missing + ": error: cannot read the file: it does not exist"))
       << r.output;
   EXPECT_FALSE(contains(r.output, "internal error")) << r.output;
+}
+
+// A suite whose grid holds a value out of range at its third point, and a scenario whose
+// heightmap file exists but is garbage: validate finds both (it once read only each
+// scenario's first trial and never opened the terrain's file).
+TEST_F(CliTest, ValidateChecksEveryGridPointAndReadsTerrainFiles) {
+  write("garbage.csv", "1, 2, x\n\x01\x02\n");
+  const std::string suite =
+      write("grid.yaml",
+            "kind: suite\nname: g\nrobot: " + std::string(CRAWLBENCH_SOURCE_DIR) +
+                "/assets/crawler/robot.yaml\n"
+                "success: {goal: {x_min_m: 1}, time_limit_s: 1}\n"
+                "controller: fixed\ncommand: {type: constant, v_mps: 0.2}\n"
+                "scenarios:\n"
+                "  - name: yaw\n    terrain: {type: step, height_m: 0.1, yaw_deg: {grid: [-30, "
+                "-60, -80]}}\n"
+                "    trials: 1\n"
+                "  - name: dem\n"
+                "    terrain: {type: heightmap, file: garbage.csv, cell_m: 0.05}\n    trials: 1\n");
+  const std::string elsewhere = std::filesystem::temp_directory_path().string();
+  const CommandRun r =
+      run_command("cd " + elsewhere + " && " + CRAWLBENCH_BINARY + " validate " + suite);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "yaw#2")) << r.output;
+  EXPECT_TRUE(contains(r.output, "-80")) << r.output;
+  EXPECT_FALSE(contains(r.output, "yaw#0")) << r.output;
+  EXPECT_TRUE(contains(r.output, "dem#0: terrain:")) << r.output;
+  EXPECT_TRUE(contains(r.output, (dir_ / "garbage.csv").string())) << r.output;
+}
+
+TEST_F(CliTest, AFilterThatMatchesNothingIsBadInput) {
+  const std::string suite =
+      write("f.yaml", "kind: suite\nname: f\nrobot: " + std::string(CRAWLBENCH_SOURCE_DIR) +
+                          "/assets/crawler/robot.yaml\n"
+                          "success: {goal: {x_min_m: 1}, time_limit_s: 1}\n"
+                          "controller: fixed\ncommand: {type: constant, v_mps: 0.2}\n"
+                          "scenarios:\n  - {name: flat_a, terrain: {type: flat}, trials: 1}\n"
+                          "  - {name: flat_b, terrain: {type: flat}, trials: 1}\n");
+  const CommandRun r = run("run " + suite + " --filter 'step*' --list");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "matches no scenario or trial")) << r.output;
+  EXPECT_TRUE(contains(r.output, "flat_a, flat_b")) << r.output;
+  const CommandRun two = run("run " + suite + " --filter 'flat_?#0,nothing' --list");
+  EXPECT_EQ(two.exit_code, 0) << two.output;
+  EXPECT_TRUE(contains(two.output, "flat_a#0")) << two.output;
+  EXPECT_TRUE(contains(two.output, "flat_b#0")) << two.output;
 }
 
 TEST_F(CliTest, ValidateDirectoryIsAnError) {

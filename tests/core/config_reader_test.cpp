@@ -94,6 +94,15 @@ TEST(ConfigReader, IntegerRejectsFraction) {
   EXPECT_NE(diagnostics[0].message.find("expected an integer"), std::string::npos);
 }
 
+TEST(ConfigReader, IntegerOutOfTheTypesRangeIsRefusedNotWrapped) {
+  // 2^32 + 5 fits the reader's int64 but not an int: it once wrapped to 5 and passed.
+  auto [diagnostics, s] = read("count: 4294967301\n");
+  ASSERT_EQ(diagnostics.size(), 1u);
+  EXPECT_NE(diagnostics[0].message.find("found 4294967301"), std::string::npos)
+      << diagnostics[0].message;
+  EXPECT_EQ(s.count, 3);  // the default, untouched
+}
+
 TEST(ConfigReader, ChoiceSuggestsClosest) {
   auto [diagnostics, s] = read("mode: slwo\n");
   ASSERT_EQ(diagnostics.size(), 1u);

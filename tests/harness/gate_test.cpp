@@ -252,6 +252,21 @@ TEST(Gate, AScenarioMissingFromTheRunFails) {
   EXPECT_TRUE(contains(gate_text(r), "c: not in the baseline"));
 }
 
+TEST(Gate, SaysWhenItCannotTestTiltOrCollisionsForARegression) {
+  // Records without metrics (every trial an error, say) give no tilt or collision figures: the
+  // gate says it did not test them rather than passing in silence.
+  const GateRun baseline = run_of({trials("a", 3, 3)});
+  std::vector<json> bare = trials("a", 3, 3);
+  for (json& r : bare) r.erase("metrics");
+  const GateRun candidate = run_of({bare});
+  const GateReport r = evaluate_gate(GateConfig{}, candidate, &baseline);
+  const std::string text = gate_text(r);
+  EXPECT_TRUE(contains(text, "a: no tilt regression test (no tilt measured in this run)")) << text;
+  EXPECT_TRUE(
+      contains(text, "a: no collision regression test (no collisions measured in this run)"))
+      << text;
+}
+
 class GateFiles : public ::testing::Test {
  protected:
   void SetUp() override {

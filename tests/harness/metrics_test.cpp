@@ -54,6 +54,17 @@ TEST(Metrics, DrivingIntoTheGoalIsASuccessWithTimeAndDistance) {
   EXPECT_NEAR(m.time_in_mode_s.at("driving"), 5.0, 1e-9);
 }
 
+TEST(Metrics, MapReadsWithoutDataAreCountedAndShared) {
+  MetricsObserver o(goal_at(1.0), {}, false);
+  EXPECT_FALSE(o.metrics().map_missing_read_share.has_value());  // a controller we cannot see
+  o.map_reads(3, 9);
+  o.map_reads(0, 9);
+  o.map_reads(9, 9);
+  EXPECT_EQ(o.metrics().map_missing_reads, 12);
+  ASSERT_TRUE(o.metrics().map_missing_read_share.has_value());
+  EXPECT_NEAR(*o.metrics().map_missing_read_share, 12.0 / 27.0, 1e-15);
+}
+
 TEST(Metrics, TiltStatisticsByHand) {
   // Pitch 0.3 rad during [1, 3) s, 0 otherwise, roll -0.1 throughout; 4 s at dt = 0.01:
   // 401 samples, 200 of them at 0.3. max 0.3; p95 0.3 (more than 5 % of samples are 0.3);

@@ -132,6 +132,38 @@ scenarios:
   EXPECT_FALSE(other["v_mps"]) << "another type: the suite's keys do not leak in";
 }
 
+TEST_F(SuiteFiles, TerrainFilesResolveInTheFolderOfTheFileThatNamesThem) {
+  // A relative `file:` means the same from any working directory: in the suite's folder for an
+  // inline terrain (plain or drawn), in the terrain file's folder for a named one.
+  write("suites/defaults.yaml", kDefaults);
+  write("terrains/hill.yaml", "type: heightmap\nfile: data/hill.csv\ncell_m: 0.05\n");
+  const fs::path suite = write("suites/main.yaml", R"(name: demo
+include: defaults.yaml
+scenarios:
+  - {name: inline, terrain: {type: heightmap, file: dem.csv, cell_m: 0.05}, trials: 1}
+  - name: drawn
+    terrain: {type: mesh, file: {choice: [a.stl, /abs/b.stl]}}
+    trials: 4
+  - {name: named, terrain: hill, trials: 1}
+)");
+  const fs::path elsewhere = fs::current_path();
+  fs::current_path(fs::temp_directory_path());
+  const SuiteSpec s = read_suite_file(suite);
+  fs::current_path(elsewhere);
+  const auto file_of = [&s](const std::string& id) {
+    return make_trial(s, expand_trials(s, {"", {}, id, 0, 1}).at(0))
+        .resolved["terrain"]["file"]
+        .as<std::string>();
+  };
+  EXPECT_EQ(file_of("inline#0"), (dir_ / "suites" / "dem.csv").string());
+  EXPECT_EQ(file_of("named#0"), (dir_ / "terrains" / "data" / "hill.csv").string());
+  std::set<std::string> drawn;
+  for (int i = 0; i < 4; ++i) drawn.insert(file_of("drawn#" + std::to_string(i)));
+  for (const std::string& f : drawn) {
+    EXPECT_TRUE(f == (dir_ / "suites" / "a.stl").string() || f == "/abs/b.stl") << f;
+  }
+}
+
 TEST_F(SuiteFiles, SelectionFilterTrialsAndShards) {
   write("suites/defaults.yaml", kDefaults);
   const fs::path suite = write("suites/main.yaml", R"(name: demo
@@ -146,6 +178,20 @@ scenarios:
   EXPECT_EQ(expand_trials(s, {"", 2, "", 0, 1}).size(), 4u);
   EXPECT_EQ(expand_trials(s, {"", {}, "stairs#2", 0, 1}).at(0).id, "stairs#2");
   EXPECT_THROW(expand_trials(s, {"", {}, "nope#1", 0, 1}), core::InputError);
+  // fnmatch patterns, several separated by commas.
+  EXPECT_EQ(expand_trials(s, {"st?p_[ab]", {}, "", 0, 1}).size(), 5u);
+  EXPECT_EQ(expand_trials(s, {"step_a#1,stairs", {}, "", 0, 1}).size(), 5u);
+  EXPECT_EQ(expand_trials(s, {"stairs#[01], stairs#3", {}, "", 0, 1}).size(), 3u);
+  // A filter that matches nothing is bad input naming what there is, not an empty run.
+  try {
+    expand_trials(s, {"stair", {}, "", 0, 1});
+    ADD_FAILURE() << "a filter matching nothing ran nothing silently";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--filter 'stair' matches no scenario or trial"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("step_a, stairs"), std::string::npos) << e.what();
+  }
   std::set<std::string> ids;
   size_t total = 0;
   for (size_t i = 0; i < 3; ++i) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "perception/terrain_map.hpp"
 #include "synthetic_terrain.hpp"
@@ -48,6 +49,18 @@ TEST(Voxelize, AveragesPointsSharingAVoxel) {
 TEST(Voxelize, ZeroSizeKeepsEveryPoint) {
   const std::vector<Vec3> in = {Vec3(0, 0, 0), Vec3(0, 0, 0)};
   EXPECT_EQ(voxelize(in, 0.0, 1.0).size(), 2u);
+}
+
+TEST(Voxelize, DropsPointsNoVoxelCanHold) {
+  // Far, infinite and NaN coordinates are dropped before any integer cast (under UBSan a cast
+  // of 1e30 to int is undefined behaviour, which the first version did).
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto out = voxelize({Vec3(1e30, 0, 0), Vec3(0, -1e30, 0), Vec3(0, 0, 1e30), Vec3(inf, 0, 0),
+                             Vec3(0, nan, 0), Vec3(0, 0, -inf), Vec3(0.01, 0.01, 0.01)},
+                            0.05, 1.0);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_NEAR(out[0].x(), 0.01, 1e-12);
 }
 
 // Eq. 1 on a single point, by hand. Point m = (0, 0, −r_p), r_p = 0.082, w_f = 0.091,

@@ -104,6 +104,21 @@ TEST(LidarConfig, MaxRangeMustExceedMinRange) {
   EXPECT_THROW(validate(c), core::InputError);
 }
 
+TEST(LidarConfig, ValidateReportsEveryProblem) {
+  LidarConfig c;
+  c.max_range_m = 0.1;         // below min_range_m
+  c.range_median_columns = 4;  // even
+  try {
+    validate(c);
+    ADD_FAILURE() << "an invalid LiDAR passed";
+  } catch (const core::InputError& e) {
+    const std::string text = e.what();
+    EXPECT_NE(text.find("2 problems"), std::string::npos) << text;
+    EXPECT_NE(text.find("max_range_m"), std::string::npos) << text;
+    EXPECT_NE(text.find("range_median_columns must be odd"), std::string::npos) << text;
+  }
+}
+
 TEST(LidarConfig, MountOffsetIsReadAndShiftsTheSensor) {
   EXPECT_EQ(LidarConfig{}.mount_offset_m, (std::array<double, 3>{0.0, 0.0, 0.0}));
   const LidarConfig c = read("mount_offset_m: [0.01, -0.02, 0.19]\n");

@@ -324,6 +324,35 @@ TEST(World, DivergenceIsReportedNotCrashed) {
   }
 }
 
+TEST(World, AdvanceRefusesDurationsItCannotRun) {
+  PhysicsConfig config;
+  World world(crawler(), testing::flat(), config, start_pose());
+  world.advance(0.0);
+  EXPECT_EQ(world.step_count(), 0);
+  world.advance(0.6 * config.dt_s);  // rounds to one step
+  EXPECT_EQ(world.step_count(), 1);
+  EXPECT_THROW(world.advance(0.4 * config.dt_s), std::invalid_argument);
+  EXPECT_THROW(world.advance(-1.0), std::invalid_argument);
+  EXPECT_THROW(world.advance(std::nan("")), std::invalid_argument);
+  EXPECT_EQ(world.step_count(), 1);
+}
+
+TEST(World, RefusesAJointPdRateThatIsNotAWholeNumberOfSteps) {
+  PhysicsConfig config;  // 1000 Hz
+  robot::RobotModel model = crawler();
+  model.config.joint_pd.rate_hz = 300;  // would sample every 3 steps, at 333 Hz
+  try {
+    World world(model, testing::flat(), config, start_pose());
+    ADD_FAILURE() << "a 300 Hz PD on 1 ms steps was accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("would run at 333.333 Hz; nearest: 333.333 or 250 Hz"),
+              std::string::npos)
+        << e.what();
+  }
+  model.config.joint_pd.rate_hz = 250;
+  EXPECT_NO_THROW(World(model, testing::flat(), config, start_pose()));
+}
+
 TEST(World, IsMovable) {
   PhysicsConfig config;
   World a(crawler(), testing::flat(), config, start_pose());
