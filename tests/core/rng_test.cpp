@@ -14,12 +14,18 @@ TEST(Rng, SameSeedSameSequence) {
 }
 
 TEST(Rng, KnownFirstValuesPinThePlatformIndependentStream) {
-  // If this changes, every recorded trial's seed-derived inputs change: bump the tool version.
+  // Literal values: a change of the generator, the stream derivation, the normal or the trial
+  // seed (a library, a compiler, a refactor) changes every recorded trial's inputs and breaks
+  // --resume, merge and the gate's pairing. If one of these fails, bump the tool version.
   Rng rng(1);
-  const uint64_t first = rng.next_u64();
-  Rng again(1);
-  EXPECT_EQ(first, again.next_u64());
-  EXPECT_EQ(hash_string("abc"), 0xE71FA2190541574Bull);  // FNV-1a 64 reference value
+  EXPECT_EQ(rng.next_u64(), 12966619160104079557ull);
+  EXPECT_EQ(rng.next_u64(), 9600361134598540522ull);
+  EXPECT_EQ(Rng(1).stream("terrain").next_u64(), 1485169543567914949ull);
+  EXPECT_EQ(Rng(2025).uniform(), 0x1.93f97ecb808c2p-1);  // 0.789013...
+  EXPECT_EQ(Rng(2025).normal(), 0x1.79b7b6edc4cbbp+0);   // 1.47546...
+  EXPECT_EQ(trial_seed(2025, "step_020", 0), 14184577742317806967ull);
+  EXPECT_EQ(trial_seed(17, "medium", 98), 12457586780860536427ull);  // rubble.yaml medium#98
+  EXPECT_EQ(hash_string("abc"), 0xE71FA2190541574Bull);              // FNV-1a 64 reference value
 }
 
 TEST(Rng, TrialSeedDependsOnEveryInput) {
