@@ -404,19 +404,20 @@ GateReport evaluate_gate(const GateConfig& config, const GateRun& candidate,
       }
       report.checks.push_back(success_regression(candidate, *c, *baseline, b, alpha, report.notes));
       // A figure missing on either side (no trial with metrics) cannot be compared: say so.
-      const auto untested = [&](const char* what, bool in_run, bool in_baseline) {
+      const auto untested = [&](const std::string& test, const std::string& figure, bool in_run,
+                                bool in_baseline) {
         const std::string where = !in_run && !in_baseline ? "this run or the baseline"
                                   : !in_run               ? "this run"
                                                           : "the baseline";
-        report.notes.push_back(c->name + ": no " + what + " regression test (no " + what +
-                               (std::string(what) == "collision" ? "s" : "") + " measured in " +
-                               where + ")");
+        report.notes.push_back(c->name + ": no " + test + " regression test (no " + figure +
+                               " measured in " + where + ")");
       };
       if (!c->p95_max_tilt_rad || !b.p95_max_tilt_rad) {
-        untested("tilt", c->p95_max_tilt_rad.has_value(), b.p95_max_tilt_rad.has_value());
+        untested("tilt", "tilt", c->p95_max_tilt_rad.has_value(), b.p95_max_tilt_rad.has_value());
       }
       if (!c->collision_rate || !b.collision_rate) {
-        untested("collision", c->collision_rate.has_value(), b.collision_rate.has_value());
+        untested("collision", "collisions", c->collision_rate.has_value(),
+                 b.collision_rate.has_value());
       }
       if (c->p95_max_tilt_rad && b.p95_max_tilt_rad) {
         const double v = *c->p95_max_tilt_rad * kDegPerRad;

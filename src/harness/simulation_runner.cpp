@@ -429,20 +429,18 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
 
 namespace {
 
-bool reads_a_file(const terrain::PieceSpec& piece) {
-  return std::holds_alternative<terrain::MeshSpec>(piece) ||
-         std::holds_alternative<terrain::HeightmapSpec>(piece);
-}
-
-bool reads_a_file(const terrain::TerrainSpec& spec) {
-  if (const auto* composite = std::get_if<terrain::CompositeSpec>(&spec)) {
-    return std::any_of(composite->pieces.begin(), composite->pieces.end(),
-                       [](const terrain::PieceSpec& p) { return reads_a_file(p); });
-  }
+/// Whether a terrain spec (or a piece of a composite one) loads a file: a mesh or a heightmap.
+template <typename Spec>
+bool reads_a_file(const Spec& spec) {
   return std::visit(
       [](const auto& s) {
         using S = std::decay_t<decltype(s)>;
-        return std::is_same_v<S, terrain::MeshSpec> || std::is_same_v<S, terrain::HeightmapSpec>;
+        if constexpr (std::is_same_v<S, terrain::CompositeSpec>) {
+          return std::any_of(s.pieces.begin(), s.pieces.end(),
+                             [](const terrain::PieceSpec& p) { return reads_a_file(p); });
+        } else {
+          return std::is_same_v<S, terrain::MeshSpec> || std::is_same_v<S, terrain::HeightmapSpec>;
+        }
       },
       spec);
 }
