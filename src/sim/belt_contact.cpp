@@ -10,8 +10,8 @@ bool on_belt_surface(const core::Vec3& axis_W, const core::Vec3& n_out_W) {
 
 BeltRows belt_rows(const BeltContactInput& c, const BeltContactParams& params) {
   BeltRows rows;
-  // |axis x n_out| >= sqrt(1 - kBeltSideFaceCos^2) = 0.71 on the running surface, so t is
-  // well defined there.
+  // |axis x n_out| >= sqrt(1 - kBeltSideFaceCos^2) = 0.38 on the running surface and its
+  // chamfers, so t is well defined there.
   rows.belt_direction_W = c.axis_W.cross(c.n_out_W).normalized();
   const core::Vec3& t = rows.belt_direction_W;
   rows.target_velocity_W = -c.belt_speed_mps * t;

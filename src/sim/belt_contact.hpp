@@ -39,8 +39,16 @@ struct BeltRows {
 };
 
 /// A contact whose outward normal is closer to the belt axis than this cosine is on the belt's
-/// side face (or a chamfer), not its running surface: it gets plain friction and no drive.
-inline constexpr double kBeltSideFaceCos = 0.7;
+/// flat side face, not its running surface: it gets plain friction and no drive. The 45-degree
+/// chamfers along the belt's side edges (assets/crawler/generate_crawler.py) are part of the
+/// belt: the rubber there moves with it, along axis x n_out like the running surface, so they
+/// drive. The cut-off lies halfway between the chamfer (45 degrees from the axis, cos 0.707) and
+/// the side face (0 degrees): cos 22.5 degrees. With the first cut-off, 0.7, the chamfers did
+/// not drive, and a crawler resting on them over a piece between its tracks had no traction at
+/// all: every failure of the paper's controller on light, medium and loose rubble (issue 17).
+/// The side face's rubber moves too, in a direction set by where on the stadium the point is,
+/// not by its normal; it is left undriven (its contacts are rare and lightly loaded).
+inline constexpr double kBeltSideFaceCos = 0.92388;  // cos(22.5 deg)
 
 /// Whether a contact with outward normal n_out on a belt with this axis is on the running
 /// surface.

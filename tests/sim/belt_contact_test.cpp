@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace crawlbench::sim {
 namespace {
 
@@ -61,13 +63,31 @@ TEST(BeltContact, ATiltedNormalStillGivesAUnitDirectionAtTheBeltSpeed) {
   EXPECT_NEAR(rows.target_velocity_W.dot(c.n_out_W), 0.0, 1e-12);
 }
 
-TEST(BeltContact, SideFacesAndChamfersAreNotRunningSurface) {
+TEST(BeltContact, SideFacesAreNotRunningSurface) {
   EXPECT_FALSE(on_belt_surface(Vec3::UnitY(), Vec3::UnitY()));   // side plate
   EXPECT_FALSE(on_belt_surface(Vec3::UnitY(), -Vec3::UnitY()));  // the other side
-  const double c45 = std::sqrt(0.5);
-  EXPECT_FALSE(on_belt_surface(Vec3::UnitY(), Vec3(0, c45, -c45)));  // 45 deg chamfer
+  // 10 degrees off the side face (an edge contact's interpolated normal): still the side.
+  const double a10 = 0.17453292519943295;  // rad
+  EXPECT_FALSE(on_belt_surface(Vec3::UnitY(), Vec3(0, std::cos(a10), -std::sin(a10))));
   EXPECT_TRUE(on_belt_surface(Vec3::UnitY(), -Vec3::UnitZ()));
   EXPECT_TRUE(on_belt_surface(Vec3::UnitY(), Vec3::UnitX()));  // the front of the pulley
+}
+
+// The inner chamfer under a track, where a crawler straddling a piece rests: the rubber there
+// moves with the belt, so the contact drives the robot forward like the running surface, at
+// the full belt speed, along the belt (no sideways component from the tilted normal).
+TEST(BeltContact, ChamfersDriveAlongTheBelt) {
+  const double c45 = std::sqrt(0.5);
+  BeltContactInput c;
+  c.axis_W = Vec3::UnitY();
+  c.n_out_W = Vec3(0, c45, -c45);  // lower inner chamfer of the left track
+  c.belt_speed_mps = 0.3;
+  ASSERT_TRUE(on_belt_surface(c.axis_W, c.n_out_W));
+  const BeltRows rows = belt_rows(c, {});
+  EXPECT_NEAR(rows.belt_direction_W.x(), -1.0, 1e-12);
+  EXPECT_NEAR(rows.target_velocity_W.x(), 0.3, 1e-12);
+  EXPECT_NEAR(rows.target_velocity_W.y(), 0.0, 1e-12);
+  EXPECT_NEAR(rows.target_velocity_W.z(), 0.0, 1e-12);
 }
 
 TEST(BeltContact, TheDrivePowersForwardMotionAndBrakesBackwardPush) {
