@@ -16,8 +16,8 @@ uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
 }  // namespace
 
-uint64_t hash_string(std::string_view text) {
-  uint64_t h = 0xCBF29CE484222325ull;
+uint64_t hash_string(std::string_view text, uint64_t basis) {
+  uint64_t h = basis;
   for (unsigned char c : text) {
     h ^= c;
     h *= 0x100000001B3ull;

@@ -11,8 +11,10 @@
 
 namespace crawlbench::core {
 
-/// 64-bit FNV-1a of a string: stable across platforms and builds.
-uint64_t hash_string(std::string_view text);
+inline constexpr uint64_t kFnv1aOffsetBasis = 0xCBF29CE484222325ull;
+/// 64-bit FNV-1a of a string: stable across platforms and builds. Chunks hash as the whole
+/// does when each continues from the previous one's result (`basis`).
+uint64_t hash_string(std::string_view text, uint64_t basis = kFnv1aOffsetBasis);
 
 /// Mixes values into a seed (SplitMix64 finaliser); order matters.
 uint64_t mix_seed(uint64_t a, uint64_t b);

@@ -12,6 +12,7 @@
 #include "core/frames.hpp"
 #include "harness/aggregate.hpp"
 #include "harness/history.hpp"
+#include "harness/inputs.hpp"
 #include "harness/junit.hpp"
 #include "harness/records.hpp"
 #include "harness/run.hpp"
@@ -389,6 +390,15 @@ GateReport evaluate_gate(const GateConfig& config, const GateRun& candidate,
   }
 
   if (baseline) {
+    // Paired tests stay valid when a file changed (that is what an A/B of a robot or plugin
+    // change is), but the reader must know what the comparison is between.
+    for (const std::string& line : input_differences(inputs_from_json(baseline->context),
+                                                     inputs_from_json(candidate.context))) {
+      report.notes.push_back(
+          "input differs from the baseline (first: baseline, second: this "
+          "run): " +
+          line);
+    }
     const double alpha = 1.0 - report.confidence;
     for (const GateScenario& b : baseline->scenarios) {
       const GateScenario* c = candidate.find(b.name);

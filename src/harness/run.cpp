@@ -14,6 +14,7 @@
 #include "core/text.hpp"
 #include "core/version.hpp"
 #include "harness/aggregate.hpp"
+#include "harness/inputs.hpp"
 #include "harness/progress.hpp"
 #include "harness/records.hpp"
 #include "harness/scheduler.hpp"
@@ -37,11 +38,13 @@ json build_context() {
           {"compiler", info.compiler},     {"bullet_precision", info.bullet_precision}};
 }
 
-json run_context(const SuiteSpec& suite, const RunOptions& options, int jobs) {
+json run_context(const SuiteSpec& suite, const std::vector<InputFile>& inputs,
+                 const RunOptions& options, int jobs) {
   json j = build_context();
   j["suite"] = suite.name;
   j["suite_file"] = suite.file.string();
   j["suite_hash"] = suite.hash;
+  j["inputs"] = inputs_json(inputs);
   j["seed"] = suite.seed;
   json order = json::array();
   for (const auto& s : suite.scenarios) order.push_back(s.name);
@@ -174,6 +177,7 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
   }
   // Built before any file is written, so a suite the runner refuses leaves no half-made folder.
   std::unique_ptr<TrialRunner> runner = factory(suite);
+  const std::vector<InputFile> inputs = suite_inputs(suite, *runner);
   const fs::path dir =
       options.output_dir.empty() ? default_output_dir(suite.name) : options.output_dir;
   report.output_dir = dir;
@@ -202,6 +206,13 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
                              previous.value("revision", "?") + "), this is " + info.version + " (" +
                              info.git_revision + ")");
     }
+    const std::vector<std::string> changed = input_differences(inputs_from_json(previous), inputs);
+    if (!changed.empty()) {
+      std::string list;
+      for (const std::string& line : changed) list += "\n  " + line;
+      throw core::InputError("cannot resume in " + dir.string() + ": the files the suite reads " +
+                             "changed since that run (first: that run, second: now):" + list);
+    }
     size_t dropped = 0;
     const std::vector<json> previous_records = read_records(records_file, &dropped);
     std::string lines;
@@ -216,10 +227,9 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
   } else {
     fs::create_directories(dir);
     write_text(dir / "suite.yaml", expanded_suite_file(suite));
-    write_text(
-        dir / "run.json",
-        run_context(suite, options, jobs).dump(2, ' ', false, json::error_handler_t::replace) +
-            "\n");
+    write_text(dir / "run.json", run_context(suite, inputs, options, jobs)
+                                         .dump(2, ' ', false, json::error_handler_t::replace) +
+                                     "\n");
   }
   std::vector<TrialRef> todo;
   size_t skipped_successes = 0;
@@ -308,6 +318,15 @@ size_t merge_results(const std::vector<fs::path>& inputs, const fs::path& output
               context.value(key, "?") + " vs " + first.value(key, "?") + ")");
         }
       }
+    }
+    const std::vector<std::string> changed =
+        input_differences(inputs_from_json(first), inputs_from_json(context));
+    if (!changed.empty()) {
+      std::string list;
+      for (const std::string& line : changed) list += "\n  " + line;
+      throw core::InputError("cannot merge " + dir.string() + " with " + inputs[0].string() +
+                             ": the files the suite reads differ (first: " + inputs[0].string() +
+                             ", second: " + dir.string() + "):" + list);
     }
     sources.push_back(
         {{"dir", dir.string()},

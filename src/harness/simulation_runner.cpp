@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <type_traits>
@@ -429,23 +430,89 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
 
 namespace {
 
-/// Whether a terrain spec (or a piece of a composite one) loads a file: a mesh or a heightmap.
+/// The mesh and heightmap files a terrain spec (or a piece of a composite one) loads.
 template <typename Spec>
-bool reads_a_file(const Spec& spec) {
-  return std::visit(
-      [](const auto& s) {
+void collect_terrain_files(const Spec& spec, std::vector<fs::path>& files) {
+  std::visit(
+      [&files](const auto& s) {
         using S = std::decay_t<decltype(s)>;
         if constexpr (std::is_same_v<S, terrain::CompositeSpec>) {
-          return std::any_of(s.pieces.begin(), s.pieces.end(),
-                             [](const terrain::PieceSpec& p) { return reads_a_file(p); });
-        } else {
-          return std::is_same_v<S, terrain::MeshSpec> || std::is_same_v<S, terrain::HeightmapSpec>;
+          for (const terrain::PieceSpec& p : s.pieces) collect_terrain_files(p, files);
+        } else if constexpr (std::is_same_v<S, terrain::MeshSpec> ||
+                             std::is_same_v<S, terrain::HeightmapSpec>) {
+          files.emplace_back(s.file);
         }
       },
       spec);
 }
 
+std::vector<fs::path> terrain_files(const terrain::TerrainSpec& spec) {
+  std::vector<fs::path> files;
+  collect_terrain_files(spec, files);
+  return files;
+}
+
+/// An external controller's program as the child's exec would find it: a name with a slash
+/// relative to its working folder, a bare name on PATH; and the arguments that name files
+/// there (a script). A program that cannot be found is left to the start-up to report.
+std::vector<fs::path> external_program_files(const std::vector<std::string>& command,
+                                             const fs::path& working_dir) {
+  std::vector<fs::path> files;
+  if (command.empty()) return files;
+  std::error_code ec;
+  const std::string& program = command.front();
+  if (program.find('/') != std::string::npos) {
+    const fs::path p = fs::path(program).is_absolute() ? fs::path(program) : working_dir / program;
+    if (fs::is_regular_file(p, ec)) files.push_back(p);
+  } else if (const char* path = std::getenv("PATH")) {
+    std::string dirs = path;
+    for (size_t begin = 0; begin <= dirs.size();) {
+      const size_t end = std::min(dirs.find(':', begin), dirs.size());
+      const fs::path candidate = fs::path(dirs.substr(begin, end - begin)) / program;
+      if (end > begin && fs::is_regular_file(candidate, ec)) {
+        files.push_back(fs::canonical(candidate, ec));
+        break;
+      }
+      begin = end + 1;
+    }
+  }
+  for (size_t i = 1; i < command.size(); ++i) {
+    const fs::path arg =
+        fs::path(command[i]).is_absolute() ? fs::path(command[i]) : working_dir / command[i];
+    if (!command[i].empty() && command[i].front() != '-' && fs::is_regular_file(arg, ec)) {
+      files.push_back(arg);
+    }
+  }
+  return files;
+}
+
 }  // namespace
+
+std::vector<fs::path> SimulationRunner::input_files(const Trial& trial) const {
+  auto document = core::ConfigDocument::load_string(trial.resolved_yaml, "trial " + trial.id);
+  const TrialSetup setup = read_setup(document->root());
+  document->finish();
+  std::vector<fs::path> files = terrain_files(setup.terrain);
+  const fs::path robot_yaml = fs::canonical(resolve_data_path(setup.robot.file, suite_dir_));
+  files.push_back(robot_yaml);
+  const std::shared_ptr<const robot::RobotModel> model = robot_model(setup.robot.file);
+  if (model->has_robot_config) files.push_back(robot_yaml.parent_path() / model->config.urdf);
+  for (const robot::Link& link : model->links) {
+    for (const robot::CollisionShape& shape : link.collisions) {
+      if (!shape.source.empty()) files.emplace_back(shape.source);
+    }
+  }
+  if (setup.controller) {
+    if (const auto* plugin = std::get_if<control::PluginSpec>(&setup.controller->params)) {
+      files.push_back(resolve_data_path(plugin->path, suite_dir_));
+    } else if (const auto* external =
+                   std::get_if<control::ExternalSpec>(&setup.controller->params)) {
+      for (const fs::path& f : external_program_files(external->command, fs::absolute(suite_dir_)))
+        files.push_back(f);
+    }
+  }
+  return files;
+}
 
 void check_trial_setup(const Trial& trial, const fs::path& suite_dir) {
   auto document = core::ConfigDocument::load_string(trial.resolved_yaml, "trial " + trial.id);
@@ -453,7 +520,7 @@ void check_trial_setup(const Trial& trial, const fs::path& suite_dir) {
   document->finish();
   // The files the run would load: a terrain's mesh or heightmap (read now, not only found),
   // and the robot (robot.yaml, its URDF and meshes).
-  if (reads_a_file(setup.terrain)) {
+  if (!terrain_files(setup.terrain).empty()) {
     core::Rng rng(trial.seed);
     core::Rng terrain_rng = rng.stream("terrain");
     try {

@@ -56,6 +56,9 @@ class SimulationRunner final : public TrialRunner {
   ~SimulationRunner() override;
 
   TrialResult run(const Trial& trial, const TrialContext& context) const override;
+  /// robot.yaml, its URDF and the URDF's meshes; the terrain's mesh and heightmap files; a
+  /// plugin library; an external controller's program and those arguments that name files.
+  std::vector<std::filesystem::path> input_files(const Trial& trial) const override;
 
  private:
   /// The robot model of a robot.yaml, loaded once and shared by every trial (thread-safe).

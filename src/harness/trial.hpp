@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -89,6 +90,10 @@ class TrialRunner {
  public:
   virtual ~TrialRunner() = default;
   virtual TrialResult run(const Trial& trial, const TrialContext& context) const = 0;
+  /// The files run(trial) would read besides the suite itself (a robot and its meshes,
+  /// terrain files, a plugin, an external program), for the run's input hashes (inputs.hpp).
+  /// Throws what run() would for a file that cannot be found.
+  virtual std::vector<std::filesystem::path> input_files(const Trial& trial) const { return {}; }
 };
 
 /// Builds the runner of a suite once per batch (loads the robot model etc.). May throw

@@ -52,3 +52,6 @@ endif()
 crawlbench_test(harness_significance_test SOURCES significance_test.cpp DEPS crawlbench::harness)
 crawlbench_test(harness_gate_test LABEL integration
   SOURCES gate_test.cpp DEPS crawlbench_harness_testing)
+
+# The run's input files and their hashes (loads the shipped robot: under a second).
+crawlbench_test(harness_inputs_test SOURCES inputs_test.cpp DEPS crawlbench::simulation_runner)

@@ -142,6 +142,43 @@ TEST_F(Batch, MergeRefusesShardsOfDifferentSuites) {
   EXPECT_THROW(merge_results({dir_ / "a", dir_ / "b"}, dir_ / "m", out, err), core::InputError);
 }
 
+// A file the trials read (the synthetic runner's terrain.file, standing for a robot mesh or a
+// plugin): its content is part of the run's identity. Changed under a run, --resume and
+// merge refuse, naming it; run.json lists it with its hash.
+TEST_F(Batch, ResumeAndMergeRefuseAnInputFileThatChanged) {
+  const fs::path part = dir_ / "part.stl";
+  std::ofstream(part) << "solid part\nendsolid part\n";
+  std::string text = kSuite;
+  text.replace(text.find("{type: synthetic, height_m: {grid"), 17,
+               "{type: synthetic, file: " + part.string() + ",");
+  const fs::path suite = write_suite(text);
+  run(suite, dir_ / "a", 2, {"step", {}, "", 0, 2});
+  const json context = json::parse(std::ifstream(dir_ / "a" / "run.json"));
+  ASSERT_EQ(context["inputs"].size(), 1u);
+  EXPECT_EQ(context["inputs"][0]["file"], part.string());
+  EXPECT_EQ(context["inputs"][0]["bytes"], 25);
+  // Unchanged: resume and merge go ahead.
+  run(suite, dir_ / "a", 2, {"step", {}, "", 0, 2}, false, true);
+  std::ofstream(part) << "solid part\nendsolid PART\n";  // same size, other content
+  run(suite, dir_ / "b", 2, {"step", {}, "", 1, 2});
+  try {
+    run(suite, dir_ / "a", 2, {"step", {}, "", 0, 2}, false, true);
+    ADD_FAILURE() << "resume across a changed input was accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(part.string() + ": changed"), std::string::npos)
+        << e.what();
+  }
+  std::ostringstream out, err;
+  try {
+    merge_results({dir_ / "a", dir_ / "b"}, dir_ / "m", out, err);
+    ADD_FAILURE() << "merge across a changed input was accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(part.string() + ": changed"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "m" / "trials.jsonl"));
+}
+
 TEST_F(Batch, RunAndMergeCommandsParseTheirOptions) {
   const fs::path suite = write_suite(kSuite);
   auto cli = [&](std::vector<std::string> args) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -213,6 +214,25 @@ TEST(Gate, OtherSeedsAreComparedUnpaired) {
   EXPECT_NEAR(c.numbers["p_value"].get<double>(), 1.0 / 184756.0, 1e-18);
   EXPECT_TRUE(contains(c.detail, "has seed 5000, the baseline's 1000")) << c.detail;
   ASSERT_FALSE(r.notes.empty());
+}
+
+// A changed robot mesh or plugin keeps the pairing (an A/B of that change), but the report says
+// which input files differ from the baseline's.
+TEST(Gate, NamesTheInputFilesThatDifferFromTheBaseline) {
+  GateRun baseline = run_of({trials("step", 10, 10)});
+  GateRun candidate = run_of({trials("step", 10, 10)});
+  baseline.context["inputs"] = {{{"file", "/r/robot.yaml"}, {"hash", "aa"}, {"bytes", 3}},
+                                {{"file", "/r/chassis.obj"}, {"hash", "bb"}, {"bytes", 3}}};
+  candidate.context["inputs"] = {{{"file", "/r/robot.yaml"}, {"hash", "aa"}, {"bytes", 3}},
+                                 {{"file", "/r/chassis.obj"}, {"hash", "cc"}, {"bytes", 3}}};
+  const GateReport r = evaluate_gate(GateConfig{}, candidate, &baseline);
+  EXPECT_EQ(check(r, "step", "regression.success").numbers["test"], "mcnemar_exact");
+  ASSERT_EQ(std::count_if(r.notes.begin(), r.notes.end(),
+                          [](const std::string& n) { return contains(n, "input differs"); }),
+            1);
+  EXPECT_TRUE(std::any_of(r.notes.begin(), r.notes.end(), [](const std::string& n) {
+    return contains(n, "/r/chassis.obj: changed (hash bb -> cc)");
+  }));
 }
 
 TEST(Gate, OtherPerturbationsAreComparedUnpaired) {

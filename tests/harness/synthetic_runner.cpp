@@ -20,6 +20,12 @@ T value_or(const YAML::Node& block, const char* key, T fallback) {
 
 }  // namespace
 
+std::vector<std::filesystem::path> SyntheticRunner::input_files(const Trial& trial) const {
+  const std::string file = value_or<std::string>(trial.resolved["terrain"], "file", "");
+  if (file.empty()) return {};
+  return {file};
+}
+
 TrialResult SyntheticRunner::run(const Trial& trial, const TrialContext& context) const {
   const YAML::Node terrain = trial.resolved["terrain"];
   const YAML::Node command = trial.resolved["command"];

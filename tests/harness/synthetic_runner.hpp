@@ -9,6 +9,7 @@
 ///   physics.dt_s          step (default 0.01)
 ///   physics.work_per_step CPU work per step, in sin() calls (default 0), for benchmarks
 ///   physics.sleep_ms      wall time slept once per trial (default 0), to slow trials down
+///   terrain.file          a file the trial "reads" (input_files), for the input hashes
 /// Each trial draws a "capability" from its seed; obstacles above it tip the robot over.
 
 #include "harness/trial.hpp"
@@ -18,6 +19,7 @@ namespace crawlbench::harness::testing {
 class SyntheticRunner : public TrialRunner {
  public:
   TrialResult run(const Trial& trial, const TrialContext& context) const override;
+  std::vector<std::filesystem::path> input_files(const Trial& trial) const override;
 };
 
 }  // namespace crawlbench::harness::testing
