@@ -510,6 +510,12 @@ void ConfigDocument::report(const YAML::Mark& mark, const std::string& path,
   }
   d.key_path = path;
   d.message = message;
+  if (key_origins_) {
+    if (const std::optional<KeyOrigin> origin = key_origins_(path)) {
+      d.where = origin->where;
+      d.message += " (in " + file_name_ + (origin->note.empty() ? "" : "; " + origin->note) + ")";
+    }
+  }
   diagnostics_->add(std::move(d));
 }
 

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -88,6 +89,15 @@ struct Range {
   /// "> 0", "in [0, 1]", "" when unbounded.
   std::string describe() const;
 };
+
+/// Where the user wrote a key of a generated document (a suite's trial, made from the suite,
+/// its includes and terrain files), and how its value got there.
+struct KeyOrigin {
+  SourceLocation where;
+  std::string note;  ///< e.g. "drawn from the distribution written here"; may be empty
+};
+/// The origin of a key path of a generated document; nullopt when none is known.
+using KeyOrigins = std::function<std::optional<KeyOrigin>(const std::string& key_path)>;
 
 class ConfigDocument;
 
@@ -192,6 +202,9 @@ class ConfigDocument {
   void check_unknown_keys();
 
   void report(const YAML::Mark& mark, const std::string& path, const std::string& message);
+  /// For a generated document: problems are reported where the user wrote the key (file,
+  /// line), with the document's name and the origin's note after the message.
+  void set_key_origins(KeyOrigins origins) { key_origins_ = std::move(origins); }
 
  private:
   friend class ConfigNode;
@@ -212,6 +225,7 @@ class ConfigDocument {
   bool parsed_ = false;
   std::map<MarkKey, std::set<std::string, std::less<>>> known_keys_;  // per visited map
   std::set<MarkKey> accept_all_;
+  KeyOrigins key_origins_;
 };
 
 /// Loads a file, runs `reader` on its root, reports unknown keys and throws ConfigError with

@@ -235,7 +235,7 @@ std::shared_ptr<const robot::RobotModel> SimulationRunner::robot_model(const fs:
 }
 
 TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& context) const {
-  auto document = core::ConfigDocument::load_string(trial.resolved_yaml, "trial " + trial.id);
+  auto document = load_trial_document(trial);
   const TrialSetup setup = read_setup(document->root());
   document->finish();
 
@@ -489,7 +489,7 @@ std::vector<fs::path> external_program_files(const std::vector<std::string>& com
 }  // namespace
 
 std::vector<fs::path> SimulationRunner::input_files(const Trial& trial) const {
-  auto document = core::ConfigDocument::load_string(trial.resolved_yaml, "trial " + trial.id);
+  auto document = load_trial_document(trial);
   const TrialSetup setup = read_setup(document->root());
   document->finish();
   std::vector<fs::path> files = terrain_files(setup.terrain);
@@ -515,7 +515,7 @@ std::vector<fs::path> SimulationRunner::input_files(const Trial& trial) const {
 }
 
 void check_trial_setup(const Trial& trial, const fs::path& suite_dir) {
-  auto document = core::ConfigDocument::load_string(trial.resolved_yaml, "trial " + trial.id);
+  auto document = load_trial_document(trial);
   const TrialSetup setup = read_setup(document->root());
   document->finish();
   // The files the run would load: a terrain's mesh or heightmap (read now, not only found),

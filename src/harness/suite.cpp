@@ -66,6 +66,35 @@ struct Reader {
   std::shared_ptr<core::Diagnostics> sink = std::make_shared<core::Diagnostics>();
   std::vector<std::string> include_stack;
   std::map<std::string, core::SourceLocation> scenario_where;
+  KeyLocations suite_keys;                            // trial blocks at suite level
+  std::map<std::string, KeyLocations> scenario_keys;  // by scenario name
+
+  /// Records where `node` (at `path` of a trial document) and everything under it was written.
+  static void record_locations(const YAML::Node& node, const std::string& path,
+                               const std::string& file, KeyLocations& out) {
+    core::KeyOrigin origin;
+    origin.where.file = file;
+    const YAML::Mark mark = node.Mark();
+    if (!mark.is_null()) {
+      origin.where.line = mark.line + 1;
+      origin.where.column = mark.column + 1;
+    }
+    if (is_distribution(node)) {
+      origin.note = "the value drawn or swept by the distribution written here";
+      out.insert_or_assign(path, origin);
+      return;
+    }
+    out.insert_or_assign(path, origin);
+    if (node.IsMap()) {
+      for (const auto& entry : node) {
+        record_locations(entry.second, path + "." + entry.first.Scalar(), file, out);
+      }
+    } else if (node.IsSequence()) {
+      for (size_t i = 0; i < node.size(); ++i) {
+        record_locations(node[i], path + "[" + std::to_string(i) + "]", file, out);
+      }
+    }
+  }
   fs::path top_directory;
 
   void report(const core::SourceLocation& where, const std::string& path,
@@ -153,8 +182,8 @@ struct Reader {
   }
 
   /// Loads `terrains/NAME.yaml`, checks its distributions in its own file, returns its tree.
-  YAML::Node load_terrain(const core::ConfigNode& at, const std::string& name,
-                          const fs::path& base) {
+  YAML::Node load_terrain(const core::ConfigNode& at, const std::string& name, const fs::path& base,
+                          KeyLocations& keys) {
     const auto file = find_terrain(name, base);
     if (!file) {
       at.error("no terrain named '" + name + "' (looked for " + name +
@@ -166,6 +195,10 @@ struct Reader {
     core::ConfigNode root = document->root();
     check_distributions(root);
     document->check_unknown_keys();
+    for (const auto& entry : root.yaml()) {
+      record_locations(entry.second, "terrain." + entry.first.Scalar(), document->file_name(),
+                       keys);
+    }
     return with_absolute_files(root.yaml(), document->base_directory());
   }
 
@@ -215,9 +248,11 @@ struct Reader {
     check_trial_blocks(root);
 
     YAML::Node own(YAML::NodeType::Map);
+    const std::string file = root.location().file;
     for (const auto& entry : root.yaml()) {
       const std::string key = entry.first.Scalar();
       if (key == "include" || key == "kind" || key == "scenarios") continue;
+      record_locations(entry.second, key, file, suite_keys);
       own[key] = key == "terrain" && entry.second.IsMap() ? with_absolute_files(entry.second, base)
                                                           : entry.second;
     }
@@ -239,11 +274,15 @@ struct Reader {
       s.read("description", description);
       check_trial_blocks(s);
       YAML::Node scenario(YAML::NodeType::Map);
-      for (const auto& entry : s.yaml()) scenario[entry.first.Scalar()] = entry.second;
+      KeyLocations& keys = scenario_keys[scenario_name];
+      for (const auto& entry : s.yaml()) {
+        scenario[entry.first.Scalar()] = entry.second;
+        record_locations(entry.second, entry.first.Scalar(), file, keys);
+      }
       const core::ConfigNode terrain = s.child("terrain");
       if (terrain.is_scalar()) {
         const std::string terrain_name = terrain.yaml().Scalar();
-        scenario["terrain"] = load_terrain(terrain, terrain_name, base);
+        scenario["terrain"] = load_terrain(terrain, terrain_name, base, keys);
         scenario["terrain_name"] = terrain_name;
       } else if (terrain.exists()) {
         scenario["terrain"] = with_absolute_files(terrain.yaml(), base);
@@ -359,6 +398,11 @@ SuiteSpec finish_suite(Reader& reader, const YAML::Node& merged, const fs::path&
     if (!doc["terrain"]) reader.report(spec.where, where + ".terrain", "missing: no terrain");
     spec.document = doc;
     spec.document_yaml = emit_yaml(doc);
+    auto keys = std::make_shared<KeyLocations>(reader.suite_keys);
+    for (const auto& [path, origin] : reader.scenario_keys[spec.name]) {
+      keys->insert_or_assign(path, origin);
+    }
+    spec.key_locations = std::move(keys);
     spec.grid_axes = find_grid_axes(doc);
     spec.grid_points = grid_point_count(spec.grid_axes);
     YAML::Node e(YAML::NodeType::Map);
@@ -530,24 +574,23 @@ Trial make_trial(const SuiteSpec& suite, const TrialRef& ref) {
   t.resolved_yaml = emit_yaml(doc);
   t.scenario_hash = hash_hex(t.resolved_yaml);
   t.parameters = std::move(r.parameters);
+  t.key_locations = scenario.key_locations;
   struct Owned {
     SuccessCriteria success;
     MetricsConfig metrics;
     StartPose start;
   };
-  const Owned owned = core::read_config_string(
-      t.resolved_yaml, suite.file.string() + " [" + t.id + ", resolved]",
-      [](core::ConfigNode root) {
-        Owned o;
-        for (const char* key : {"meta", "robot", "controller", "sensor", "map_source", "physics",
-                                "command", "terrain"}) {
-          root.child(key).accept_any();
-        }
-        o.success = read_success_criteria(root.child("success"), true);
-        o.metrics = read_metrics_config(root.child("metrics"));
-        o.start = read_start_pose(root.child("start"));
-        return o;
-      });
+  const std::unique_ptr<core::ConfigDocument> trial_document = load_trial_document(t);
+  const core::ConfigNode root = trial_document->root();
+  for (const char* key :
+       {"meta", "robot", "controller", "sensor", "map_source", "physics", "command", "terrain"}) {
+    root.child(key).accept_any();
+  }
+  Owned owned;
+  owned.success = read_success_criteria(root.child("success"), true);
+  owned.metrics = read_metrics_config(root.child("metrics"));
+  owned.start = read_start_pose(root.child("start"));
+  trial_document->finish();
   t.success = owned.success;
   t.metrics = owned.metrics;
   t.start = owned.start;

@@ -57,6 +57,7 @@ struct ScenarioSpec {
   size_t grid_points = 1;      ///< product of the grid sizes
   std::string terrain_name;    ///< the terrains/ name, empty for an inline terrain
   core::SourceLocation where;  ///< where the scenario was written
+  std::shared_ptr<const KeyLocations> key_locations;  ///< where its trial keys were written
   uint64_t trial_count() const { return trials * grid_points; }
 };
 

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,6 +24,11 @@
 namespace crawlbench::harness {
 
 struct SuiteSpec;
+
+/// Where each key of a scenario's trial document was written, by key path as the readers name
+/// it ("terrain.height_m", "terrain.pieces[1]"): the suite, an include, a terrain file or the
+/// scenario, the last writer winning as in the merge.
+using KeyLocations = std::map<std::string, core::KeyOrigin>;
 
 /// Where the robot starts, in W. z is optional: absent lets the runner place it on the terrain.
 struct StartPose {
@@ -51,11 +57,16 @@ struct Trial {
   YAML::Node resolved;                     ///< the same document as a tree
   std::string scenario_hash;               ///< hex FNV-1a of resolved_yaml: identifies what was run
   std::vector<ParameterValue> parameters;  ///< every randomised or swept value, by key path
+  std::shared_ptr<const KeyLocations> key_locations;  ///< of its scenario; may be null
   // Harness-owned blocks, already read strictly from `resolved`:
   SuccessCriteria success;
   MetricsConfig metrics;
   StartPose start;
 };
+
+/// The trial's resolved document for a layer's reader: problems are reported at the user's
+/// file and line (key_locations), naming the trial.
+std::unique_ptr<core::ConfigDocument> load_trial_document(const Trial& trial);
 
 /// Per-trial limits and signals handed to the runner. The runner must poll should_stop()
 /// (cheap) at least once per control period and return promptly when it is true.

@@ -347,8 +347,7 @@ RecordedTrial ResultsFolder::load(const std::string& trial_id, bool require_traj
   }
 
   // The terrain and robot blocks, read strictly as the runner reads them.
-  auto document =
-      core::ConfigDocument::load_string(out.trial.resolved_yaml, "trial " + out.trial.id);
+  auto document = harness::load_trial_document(out.trial);
   const core::ConfigNode root = document->root();
   for (const auto& entry : root.yaml()) {
     const std::string key = entry.first.as<std::string>();

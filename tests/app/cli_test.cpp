@@ -163,6 +163,31 @@ TEST_F(CliTest, ValidateChecksEveryGridPointAndReadsTerrainFiles) {
   EXPECT_TRUE(contains(r.output, (dir_ / "garbage.csv").string())) << r.output;
 }
 
+// A problem in a trial's block is reported where the user wrote the key, in the suite or in
+// the include it came from, not at a line of the expanded trial document; a drawn or swept
+// value says so.
+TEST_F(CliTest, ErrorsNameTheUsersFileAndLine) {
+  write("base.yaml", "kind: suite\nphysics: {dt_s: 0.001, solver_iteratons: 50}\n");
+  const std::string suite = write(
+      "loc.yaml",
+      "kind: suite\nname: loc\ninclude: base.yaml\nrobot: " + std::string(CRAWLBENCH_SOURCE_DIR) +
+          "/assets/crawler/robot.yaml\n"
+          "success: {goal: {x_min_m: 1}, time_limit_s: 1}\n"
+          "controller: fixed\ncommand: {type: constant, v_mps: 0.2}\n"
+          "scenarios:\n"
+          "  - name: yaw\n"
+          "    terrain: {type: step, height_m: 0.1, yaw_deg: {grid: [-30, -80]}}\n"
+          "    trials: 1\n");
+  const CommandRun r = run("validate " + suite);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, (dir_ / "loc.yaml").string() + ":10:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "terrain.yaw_deg")) << r.output;
+  EXPECT_TRUE(contains(r.output, "in trial yaw#1; the value drawn or swept")) << r.output;
+  EXPECT_TRUE(contains(r.output, (dir_ / "base.yaml").string() + ":2:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "physics.solver_iteratons")) << r.output;
+  EXPECT_FALSE(contains(r.output, "trial yaw#1:")) << r.output;  // no expanded-document line
+}
+
 TEST_F(CliTest, AFilterThatMatchesNothingIsBadInput) {
   const std::string suite =
       write("f.yaml", "kind: suite\nname: f\nrobot: " + std::string(CRAWLBENCH_SOURCE_DIR) +
