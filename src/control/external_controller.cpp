@@ -263,6 +263,97 @@ std::string pool_key(const ExternalSpec& spec) {
 
 }  // namespace
 
+HelloReply parse_hello_reply(const std::string& line) {
+  const nlohmann::json reply = nlohmann::json::parse(line, nullptr, false);
+  if (!reply.is_object() || reply.value("type", "") != "hello") {
+    throw ExternalReplyError("answered hello with " + excerpt(line) +
+                             ", not {\"type\": \"hello\", \"protocol\": 1, ...}");
+  }
+  const auto protocol = reply.find("protocol");
+  if (protocol == reply.end() || !protocol->is_number_integer() ||
+      protocol->get<int>() != kExternalProtocolVersion) {
+    throw ExternalReplyError(
+        "speaks protocol " + (protocol == reply.end() ? std::string("(none)") : protocol->dump()) +
+        "; this crawlbench speaks protocol " + std::to_string(kExternalProtocolVersion));
+  }
+  HelloReply hello;
+  if (auto n = reply.find("name"); n != reply.end() && n->is_string()) {
+    hello.name = n->get<std::string>();
+  }
+  if (auto inputs = reply.find("inputs"); inputs != reply.end()) {
+    if (!inputs->is_array()) throw ExternalReplyError("hello: 'inputs' must be a list of names");
+    for (const auto& input : *inputs) {
+      if (input == "cloud") {
+        hello.wants_cloud = true;
+      } else if (input == "elevation_map") {
+        hello.wants_map = true;
+      } else {
+        throw ExternalReplyError("hello: unknown input " + input.dump() +
+                                 " (known: \"cloud\", \"elevation_map\")");
+      }
+    }
+  }
+  return hello;
+}
+
+void parse_ready_reply(const std::string& line) {
+  const nlohmann::json reply = nlohmann::json::parse(line, nullptr, false);
+  if (reply.is_discarded()) {
+    throw ExternalReplyError("replied to reset with invalid JSON: " + excerpt(line));
+  }
+  if (reply.is_object() && reply.contains("error") && reply["error"].is_string()) {
+    throw ExternalReplyError("refused the reset: " + reply["error"].get<std::string>());
+  }
+  if (!reply.is_object() || reply.value("type", "") != "ready") {
+    throw ExternalReplyError("replied to reset with " + excerpt(line) +
+                             ", not {\"type\": \"ready\"}");
+  }
+}
+
+void parse_tick_reply(const std::string& line, const std::string& at, api::TickOutput& out,
+                      std::string& mode) {
+  nlohmann::json reply;
+  try {
+    reply = nlohmann::json::parse(line);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw ExternalReplyError("replied to " + at + " with invalid JSON " + excerpt(line) + " (" +
+                             e.what() + ")");
+  }
+  if (!reply.is_object()) {
+    throw ExternalReplyError("replied to " + at + " with " + excerpt(line) + ", not an object");
+  }
+  if (auto e = reply.find("error"); e != reply.end()) {
+    throw ExternalReplyError("reported an error at " + at + ": " +
+                             (e->is_string() ? e->get<std::string>() : e->dump()));
+  }
+  const auto targets = reply.find("targets_rad");
+  if (targets == reply.end() || !targets->is_array() || targets->size() != 4) {
+    throw ExternalReplyError("replied to " + at + " with " + excerpt(line) +
+                             ": no \"targets_rad\" list of 4 numbers (LF, LB, RF, RB)");
+  }
+  for (int f = 0; f < 4; ++f) {
+    const auto& value = (*targets)[f];
+    if (!value.is_number()) {
+      throw ExternalReplyError("replied to " + at + ": targets_rad[" + std::to_string(f) + "] is " +
+                               value.dump() + ", not a number");
+    }
+    out.joint_targets_rad[f] = value.get<double>();
+  }
+  if (auto belt = reply.find("belt_speed_mps"); belt != reply.end() && !belt->is_null()) {
+    if (!belt->is_number()) {
+      throw ExternalReplyError("replied to " + at + ": belt_speed_mps is not a number or null");
+    }
+    out.has_belt_speed = true;
+    out.belt_speed_mps = belt->get<double>();
+  }
+  if (auto m = reply.find("mode"); m != reply.end() && !m->is_null()) {
+    if (!m->is_string())
+      throw ExternalReplyError("replied to " + at + ": mode is not a string or null");
+    mode = m->get<std::string>();
+    out.mode = mode.c_str();
+  }
+}
+
 ExternalSpec read_external_spec(const core::ConfigNode& node) {
   ExternalSpec spec;
   node.allow("kind");
@@ -297,33 +388,15 @@ ExternalController::ExternalController(ExternalSpec spec) : spec_(std::move(spec
         "{\"type\":\"hello\",\"protocol\":" + std::to_string(kExternalProtocolVersion) +
         ",\"api_version\":" + std::to_string(api::kControllerApiVersion) + "}\n";
     const std::string line = request(hello, spec_.startup_timeout_s, "hello");
-    nlohmann::json reply = nlohmann::json::parse(line, nullptr, false);
-    if (!reply.is_object() || reply.value("type", "") != "hello") {
-      fail("answered hello with " + excerpt(line) +
-           ", not {\"type\": \"hello\", \"protocol\": 1, ...}");
+    HelloReply hello_reply;
+    try {
+      hello_reply = parse_hello_reply(line);
+    } catch (const ExternalReplyError& e) {
+      fail(e.what());
     }
-    const auto protocol = reply.find("protocol");
-    if (protocol == reply.end() || !protocol->is_number_integer() ||
-        protocol->get<int>() != kExternalProtocolVersion) {
-      fail("speaks protocol " +
-           (protocol == reply.end() ? std::string("(none)") : protocol->dump()) +
-           "; this crawlbench speaks protocol " + std::to_string(kExternalProtocolVersion));
-    }
-    if (auto n = reply.find("name"); n != reply.end() && n->is_string()) {
-      process_->name = n->get<std::string>();
-    }
-    if (auto inputs = reply.find("inputs"); inputs != reply.end()) {
-      if (!inputs->is_array()) fail("hello: 'inputs' must be a list of names");
-      for (const auto& input : *inputs) {
-        if (input == "cloud") {
-          process_->wants_cloud = true;
-        } else if (input == "elevation_map") {
-          process_->wants_map = true;
-        } else {
-          fail("hello: unknown input " + input.dump() + " (known: \"cloud\", \"elevation_map\")");
-        }
-      }
-    }
+    process_->name = hello_reply.name;
+    process_->wants_cloud = hello_reply.wants_cloud;
+    process_->wants_map = hello_reply.wants_map;
   }
   name_ = process_->name;
   wants_cloud_ = process_->wants_cloud;
@@ -373,13 +446,10 @@ void ExternalController::reset() {
   const std::string what = "reset";
   message_ = "{\"type\":\"reset\",\"params\":" + spec_.params.json + "}\n";
   const std::string line = request(message_, spec_.tick_timeout_s, what);
-  const nlohmann::json reply = nlohmann::json::parse(line, nullptr, false);
-  if (reply.is_discarded()) fail("replied to reset with invalid JSON: " + excerpt(line));
-  if (reply.is_object() && reply.contains("error") && reply["error"].is_string()) {
-    fail("refused the reset: " + reply["error"].get<std::string>());
-  }
-  if (!reply.is_object() || reply.value("type", "") != "ready") {
-    fail("replied to reset with " + excerpt(line) + ", not {\"type\": \"ready\"}");
+  try {
+    parse_ready_reply(line);
+  } catch (const ExternalReplyError& e) {
+    fail(e.what());
   }
 }
 
@@ -456,38 +526,10 @@ void ExternalController::tick(const api::TickInput& in, api::TickOutput& out) {
   m += "}\n";
   const std::string line = request(m, spec_.tick_timeout_s, at);
 
-  nlohmann::json reply;
   try {
-    reply = nlohmann::json::parse(line);
-  } catch (const nlohmann::json::parse_error& e) {
-    fail("replied to " + at + " with invalid JSON " + excerpt(line) + " (" + e.what() + ")");
-  }
-  if (!reply.is_object()) fail("replied to " + at + " with " + excerpt(line) + ", not an object");
-  if (auto e = reply.find("error"); e != reply.end()) {
-    fail("reported an error at " + at + ": " +
-         (e->is_string() ? e->get<std::string>() : e->dump()));
-  }
-  const auto targets = reply.find("targets_rad");
-  if (targets == reply.end() || !targets->is_array() || targets->size() != 4) {
-    fail("replied to " + at + " with " + excerpt(line) +
-         ": no \"targets_rad\" list of 4 numbers (LF, LB, RF, RB)");
-  }
-  for (int f = 0; f < 4; ++f) {
-    const auto& value = (*targets)[f];
-    if (!value.is_number())
-      fail("replied to " + at + ": targets_rad[" + std::to_string(f) + "] is " + value.dump() +
-           ", not a number");
-    out.joint_targets_rad[f] = value.get<double>();
-  }
-  if (auto belt = reply.find("belt_speed_mps"); belt != reply.end() && !belt->is_null()) {
-    if (!belt->is_number()) fail("replied to " + at + ": belt_speed_mps is not a number or null");
-    out.has_belt_speed = true;
-    out.belt_speed_mps = belt->get<double>();
-  }
-  if (auto mode = reply.find("mode"); mode != reply.end() && !mode->is_null()) {
-    if (!mode->is_string()) fail("replied to " + at + ": mode is not a string or null");
-    mode_ = mode->get<std::string>();
-    out.mode = mode_.c_str();
+    parse_tick_reply(line, at, out, mode_);
+  } catch (const ExternalReplyError& e) {
+    fail(e.what());
   }
   try {
     check_output(out, "it");

@@ -226,5 +226,26 @@ TEST(ExternalController, AProgramThatCannotStartOrSpeaksAnotherProtocolIsRefused
       << message;
 }
 
+// The reply readers on text alone (they are also the `external_reply` fuzz target's body).
+TEST(ExternalReplies, AreReadWithoutAChild) {
+  const HelloReply hello =
+      parse_hello_reply(R"({"type":"hello","protocol":1,"name":"mine","inputs":["cloud"]})");
+  EXPECT_EQ(hello.name, "mine");
+  EXPECT_TRUE(hello.wants_cloud);
+  EXPECT_FALSE(hello.wants_map);
+  EXPECT_THROW(parse_hello_reply(R"({"type":"hello","protocol":2})"), ExternalReplyError);
+  EXPECT_NO_THROW(parse_ready_reply(R"({"type":"ready"})"));
+  EXPECT_THROW(parse_ready_reply(R"({"error":"no"})"), ExternalReplyError);
+  api::TickOutput out{};
+  std::string mode;
+  parse_tick_reply(R"({"targets_rad":[0.1,-0.2,0.3,-0.4],"belt_speed_mps":0.2,"mode":"climb"})",
+                   "tick", out, mode);
+  EXPECT_DOUBLE_EQ(out.joint_targets_rad[3], -0.4);
+  EXPECT_TRUE(out.has_belt_speed);
+  EXPECT_EQ(std::string(out.mode), "climb");
+  EXPECT_THROW(parse_tick_reply(R"({"targets_rad":[0,0,0]})", "tick", out, mode),
+               ExternalReplyError);
+}
+
 }  // namespace
 }  // namespace crawlbench::control
