@@ -8,6 +8,8 @@ set_property(CACHE CRAWLBENCH_SANITIZE PROPERTY STRINGS "" address thread)
 option(CRAWLBENCH_BUILD_TESTS "Build the unit, integration and slow tests" ON)
 option(CRAWLBENCH_BUILD_BENCHMARKS "Build the Google Benchmark programs under tests/bench" ON)
 option(CRAWLBENCH_WITH_MPI "Build the MPI run mode when MPI is found" ON)
+# libFuzzer targets under tests/fuzz (scripts/fuzz.sh). Needs clang; implies ASan + UBSan.
+option(CRAWLBENCH_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -44,6 +46,18 @@ if(CRAWLBENCH_WITH_MPI)
   find_package(MPI COMPONENTS CXX)
 endif()
 
+if(CRAWLBENCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CRAWLBENCH_FUZZ needs clang (libFuzzer); configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14")
+  endif()
+  if(NOT CRAWLBENCH_SANITIZE STREQUAL "" AND NOT CRAWLBENCH_SANITIZE STREQUAL "address")
+    message(FATAL_ERROR "CRAWLBENCH_FUZZ runs under ASan + UBSan; CRAWLBENCH_SANITIZE must be "
+                        "'' or 'address'")
+  endif()
+  set(CRAWLBENCH_SANITIZE address CACHE STRING "" FORCE)
+endif()
+
 # ---- warnings and sanitizers on an interface target, never in global flags ------------------
 add_library(crawlbench_options INTERFACE)
 target_compile_options(crawlbench_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
@@ -55,6 +69,13 @@ if(CRAWLBENCH_SANITIZE STREQUAL "address")
   target_compile_options(crawlbench_options INTERFACE -fsanitize=address,undefined
                                                       -fno-omit-frame-pointer)
   target_link_options(crawlbench_options INTERFACE -fsanitize=address,undefined)
+  if(CRAWLBENCH_FUZZ)
+    # Coverage feedback for libFuzzer in every library; a UBSan report stops the input (a
+    # finding) instead of printing and going on.
+    target_compile_options(crawlbench_options INTERFACE -fsanitize=fuzzer-no-link
+                                                        -fno-sanitize-recover=undefined)
+    target_link_options(crawlbench_options INTERFACE -fno-sanitize-recover=undefined)
+  endif()
 elseif(CRAWLBENCH_SANITIZE STREQUAL "thread")
   target_compile_options(crawlbench_options INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
   target_link_options(crawlbench_options INTERFACE -fsanitize=thread)

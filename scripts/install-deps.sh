@@ -1,7 +1,17 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package crawlbench needs to build, test and report.
 # This is the one place that lists them. Safe to run again: apt-get skips what is present.
+#   scripts/install-deps.sh [--fuzz]
+# --fuzz adds clang-14 and its libFuzzer runtime for scripts/fuzz.sh (CI does not need them).
 set -euo pipefail
+
+fuzz=0
+for arg in "$@"; do
+  case $arg in
+    --fuzz) fuzz=1 ;;
+    *) echo "install-deps: unknown option '$arg' (known: --fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   # toolchain
@@ -25,6 +35,10 @@ packages=(
   # replays (video encoding) and the report test (headless browser)
   ffmpeg chromium
 )
+if [[ $fuzz -eq 1 ]]; then
+  # scripts/fuzz.sh: clang with libFuzzer, ASan and UBSan runtimes
+  packages+=(clang-14 libclang-rt-14-dev)
+fi
 
 if [[ $(id -u) -ne 0 ]]; then
   sudo=sudo

@@ -1,7 +1,8 @@
 # Tests mirror src/ one to one: src/<layer>/foo.cpp is tested by tests/<layer>/foo_test.cpp.
 # Labels: unit (fast, no physics), integration (a few seconds of physics or a CLI run),
 # slow (studies; opt-in with `ctest -L slow`). The default run (README) excludes slow.
-foreach(layer core terrain robot sim sensors perception control harness report app)
+# tests/fuzz: the fuzz targets' bodies, run on their seeds and regression inputs (unit).
+foreach(layer core terrain robot sim sensors perception control harness report app fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
