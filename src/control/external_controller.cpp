@@ -315,7 +315,8 @@ void parse_tick_reply(const std::string& line, const std::string& at, api::TickO
   nlohmann::json reply;
   try {
     reply = nlohmann::json::parse(line);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number beyond a double's range ("1e999").
     throw ExternalReplyError("replied to " + at + " with invalid JSON " + excerpt(line) + " (" +
                              e.what() + ")");
   }
