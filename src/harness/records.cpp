@@ -190,7 +190,8 @@ json read_json_file(const fs::path& file) {
   if (!in) throw core::FileError("cannot read " + file.string());
   try {
     return json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number beyond a double's range ("1e999").
     throw core::FileError(file.string() + ": not valid JSON: " + e.what());
   }
 }
@@ -218,7 +219,7 @@ std::vector<json> read_records(const fs::path& file, size_t* dropped) {
         // Parsed but unterminated: the writer always ends a record with '\n', so the line may
         // have been cut exactly at a closing brace. It is still a whole record; keep it.
       }
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, or out_of_range for "1e999"
       if (!complete || begin >= text.size()) {
         if (dropped) ++*dropped;  // the last line, cut short by a kill
         continue;
