@@ -99,15 +99,21 @@ std::string check_ply(const std::string& file) {
     }
   }
   if (!ended) return "has no PLY end_header";
-  if (format == "ascii") return "";
-  if (format != "binary_little_endian" && format != "binary_big_endian") {
+  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") {
     return "has an unknown PLY format '" + format + "'";
   }
-  const bool little = format == "binary_little_endian";
   const auto begin = in.tellg();
   in.seekg(0, std::ios::end);
   const uint64_t body = static_cast<uint64_t>(in.tellg() - begin);
   in.seekg(begin);
+  // Every element takes at least one byte of the body (a line, or a binary value), so a
+  // count above the body's size is a lie; assimp would loop that many times (a header of
+  // 10^15 vertices hangs it) and so would the walk below for elements without properties.
+  for (const Element& e : elements) {
+    if (e.count > body) return "declares more PLY elements than its body holds";
+  }
+  if (format == "ascii") return "";
+  const bool little = format == "binary_little_endian";
   std::vector<unsigned char> data(body);
   in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(body));
   uint64_t at = 0;
@@ -123,7 +129,12 @@ std::string check_ply(const std::string& file) {
             const unsigned char byte = data[at + (little ? p.count_size - 1 - b : b)];
             n = n << 8 | byte;
           }
-          at += p.count_size + n * p.size;
+          at += p.count_size;
+          // n items must fit in what is left; checked before n * size can overflow.
+          if (n > (body - at) / static_cast<uint64_t>(p.size)) {
+            return "is truncated (a binary PLY body too short)";
+          }
+          at += n * p.size;
         }
         if (at > body) return "is truncated (a binary PLY body too short)";
       }
