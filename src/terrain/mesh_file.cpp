@@ -23,6 +23,11 @@ using core::Vec3;
 
 namespace {
 
+// The most samples a heightmap may hold: 2048 x 2048 (a 100 m square at 5 cm). Its terrain mesh
+// takes some 70 bytes per sample, so this bounds one at about 300 MB; without a bound a PNG
+// header of a few bytes claiming 100000 x 100000 pixels asked for 10 GB before reading any.
+constexpr uint64_t kMaxHeightmapSamples = uint64_t{2048} * 2048;
+
 // A file that must exist and hold something; the message names it.
 void check_readable(const std::string& file, const char* what) {
   std::error_code ec;
@@ -192,6 +197,12 @@ std::string read_png(const std::string& file, Grid& grid) {
     std::fclose(fp);
     return "is not a greyscale PNG (a heightmap needs one grey channel)";
   }
+  if (uint64_t{width} * height > kMaxHeightmapSamples) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    std::fclose(fp);
+    return "has too many samples (" + std::to_string(width) + " x " + std::to_string(height) +
+           "; at most " + std::to_string(kMaxHeightmapSamples) + ")";
+  }
   if (depth < 8) png_set_expand_gray_1_2_4_to_8(png);
   if (colour & PNG_COLOR_MASK_ALPHA) png_set_strip_alpha(png);
   png_read_update_info(png, info);
@@ -237,6 +248,10 @@ Grid read_csv(const std::string& file) {
       if (end == field.c_str() || *end != '\0' || !std::isfinite(v)) {
         throw core::FileError("heightmap file '" + file + "' line " + std::to_string(line_number) +
                               ": '" + field + "' is not a number");
+      }
+      if (grid.values.size() >= kMaxHeightmapSamples) {
+        throw core::FileError("heightmap file '" + file + "' has more than " +
+                              std::to_string(kMaxHeightmapSamples) + " values");
       }
       grid.values.push_back(v);
       ++count;
