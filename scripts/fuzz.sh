@@ -46,6 +46,8 @@ out=$build/fuzz
 # Sanitizer reports end the input as a finding; leaks are reported by libFuzzer (-detect_leaks).
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}
+# Leaks inside third-party libraries on malformed files, each with its reason: tests/fuzz/lsan.supp.
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/fuzz/lsan.supp:print_suppressions=0}
 status=0
 for t in "${selected[@]}"; do
   mkdir -p "$out/corpus/$t" "$out/seeds/$t" "$out/artifacts/$t"
