@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
 #include <csetjmp>
 #include <cstdio>
@@ -148,6 +149,39 @@ std::string check_ply(const std::string& file) {
   return "";
 }
 
+// Looks at the lists of numbers of a Collada file (<p>, <vcount>, <float_array>, ...) and
+// reports one holding a character that cannot be part of a number ("" if there is none).
+// Assimp 5.2 loops on such a character in an index list, appending to the list until memory
+// runs out: a 2.8 KB file with one byte 0xA3 among its indices asked for 2.4 GB.
+std::string check_collada(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  const auto is_number_char = [](unsigned char c) {
+    return std::isdigit(c) || std::isspace(c) || c == '-' || c == '+' || c == '.' || c == 'e' ||
+           c == 'E';
+  };
+  for (const std::string tag : {"p", "v", "h", "vcount", "int_array", "float_array"}) {
+    const std::string open = "<" + tag;
+    for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
+      const size_t after = at + open.size();
+      if (after >= text.size() ||
+          (text[after] != '>' && !std::isspace(static_cast<unsigned char>(text[after])))) {
+        continue;  // another tag that starts alike (<param>, <vertices>)
+      }
+      const size_t close = text.find('>', after);
+      if (close == std::string::npos || text[close - 1] == '/') continue;  // cut off, or empty
+      for (size_t i = close + 1; i < text.size() && text[i] != '<'; ++i) {
+        if (!is_number_char(static_cast<unsigned char>(text[i]))) {
+          return "has a character that is not part of a number in a Collada <" + tag + "> list";
+        }
+      }
+    }
+  }
+  return "";
+}
+
 // A grid of heights: values[r * columns + c], row 0 at +y.
 struct Grid {
   int rows = 0;
@@ -275,6 +309,10 @@ Piece make_mesh_piece(const MeshSpec& spec) {
   std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
   if (extension == ".ply") {
     const std::string problem = check_ply(spec.file);
+    if (!problem.empty()) throw core::FileError("mesh file '" + spec.file + "' " + problem);
+  }
+  if (extension == ".dae") {
+    const std::string problem = check_collada(spec.file);
     if (!problem.empty()) throw core::FileError("mesh file '" + spec.file + "' " + problem);
   }
   Assimp::Importer importer;
