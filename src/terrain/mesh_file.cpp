@@ -116,7 +116,8 @@ std::string check_ply(const std::string& file) {
   // count above the body's size is a lie; assimp would loop that many times (a header of
   // 10^15 vertices hangs it) and so would the walk below for elements without properties.
   for (const Element& e : elements) {
-    if (e.count > body) return "declares more PLY elements than its body holds";
+    if (e.count > body)
+      return "is truncated (its PLY header declares more elements than the body holds)";
   }
   if (format == "ascii") return "";
   const bool little = format == "binary_little_endian";
