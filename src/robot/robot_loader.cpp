@@ -67,8 +67,11 @@ fs::path resolve_mesh(const std::string& filename, const fs::path& base, const s
 void read_mesh(const fs::path& file, const core::Vec3& scale, const std::string& where,
                std::vector<core::Vec3>& vertices, std::vector<std::array<uint32_t, 3>>& triangles) {
   Assimp::Importer importer;
+  // ValidateDataStructure: assimp passes on face indices beyond the vertex count, which its
+  // later steps and we would read out of bounds; the check refuses such a file.
   const aiScene* scene =
-      importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+      importer.ReadFile(file.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                                           aiProcess_JoinIdenticalVertices);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     throw core::FileError(where + ": cannot read mesh '" + file.string() +
                           "': " + importer.GetErrorString());

@@ -321,8 +321,12 @@ Piece make_mesh_piece(const MeshSpec& spec) {
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // ValidateDataStructure first: assimp's importers pass on face indices beyond the vertex
+  // count (a PLY whose face list is shifted by one byte), and its later steps then read out
+  // of bounds (a crash); the check refuses the file instead.
   const aiScene* scene =
-      importer.ReadFile(spec.file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+      importer.ReadFile(spec.file, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                                       aiProcess_JoinIdenticalVertices |
                                        aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (!scene) {
     throw core::FileError("mesh file '" + spec.file +
