@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <sstream>
 
@@ -151,7 +152,7 @@ std::string check_ply(const std::string& file) {
 }
 
 // Looks at the lists of numbers of a Collada file (<p>, <vcount>, <float_array>, ...) and
-// reports one holding a character that cannot be part of a number ("" if there is none).
+// reports one holding a character that cannot be part of its numbers ("" if there is none).
 // Assimp 5.2 loops on such a character in an index list, appending to the list until memory
 // runs out: a 2.8 KB file with one byte 0xA3 among its indices asked for 2.4 GB.
 std::string check_collada(const std::string& file) {
@@ -159,11 +160,18 @@ std::string check_collada(const std::string& file) {
   std::ostringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
-  const auto is_number_char = [](unsigned char c) {
-    return std::isdigit(c) || std::isspace(c) || c == '-' || c == '+' || c == '.' || c == 'e' ||
-           c == 'E';
+  // Index lists hold unsigned integers only: assimp loops on "13.12" there as on "13\xa3".
+  const auto is_index_char = [](unsigned char c) { return std::isdigit(c) || std::isspace(c); };
+  const auto is_integer_char = [&](unsigned char c) {
+    return is_index_char(c) || c == '-' || c == '+';
   };
-  for (const std::string tag : {"p", "v", "h", "vcount", "int_array", "float_array"}) {
+  const auto is_real_char = [&](unsigned char c) {
+    return is_integer_char(c) || c == '.' || c == 'e' || c == 'E';
+  };
+  const std::vector<std::pair<std::string, std::function<bool(unsigned char)>>> lists = {
+      {"p", is_index_char},      {"v", is_index_char},           {"h", is_index_char},
+      {"vcount", is_index_char}, {"int_array", is_integer_char}, {"float_array", is_real_char}};
+  for (const auto& [tag, allowed] : lists) {
     const std::string open = "<" + tag;
     for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
       const size_t after = at + open.size();
@@ -174,8 +182,8 @@ std::string check_collada(const std::string& file) {
       const size_t close = text.find('>', after);
       if (close == std::string::npos || text[close - 1] == '/') continue;  // cut off, or empty
       for (size_t i = close + 1; i < text.size() && text[i] != '<'; ++i) {
-        if (!is_number_char(static_cast<unsigned char>(text[i]))) {
-          return "has a character that is not part of a number in a Collada <" + tag + "> list";
+        if (!allowed(static_cast<unsigned char>(text[i]))) {
+          return "has a character that does not belong in a Collada <" + tag + "> list";
         }
       }
     }
