@@ -429,6 +429,11 @@ std::unique_ptr<ConfigDocument> ConfigDocument::load_file(const std::filesystem:
     document->report(YAML::Mark::null_mark(), "", "cannot read the file: it is a directory");
     return document;
   }
+  // A device or a pipe (an include of /dev/zero, /dev/stdin) would be read forever.
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    document->report(YAML::Mark::null_mark(), "", "cannot read the file: it is not a regular file");
+    return document;
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     document->report(YAML::Mark::null_mark(), "", "cannot open the file for reading");
