@@ -145,6 +145,8 @@ json parameter_bins(const std::vector<const json*>& group, const StatisticsConfi
     std::vector<const json*> with;
     bool numeric = true;
     for (const json* r : group) {
+      // operator[] of a const json on a missing key is undefined behaviour: check first.
+      if (!r->contains("parameters")) continue;
       const json& p = (*r)["parameters"];
       if (!p.contains(key)) continue;
       with.push_back(r);

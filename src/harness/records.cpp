@@ -134,6 +134,58 @@ void flatten(const json& v, const std::string& prefix, std::map<std::string, jso
   }
 }
 
+// What every reader of records (resume, merge, the summary, the report, the gate, the history)
+// relies on: an object whose fields, where present, have the types trial_record() writes.
+// Fields may be absent (records of older versions lack newer metrics). Returns the problem, or
+// "" for a record of the right shape.
+std::string record_shape_problem(const json& r) {
+  if (!r.is_object()) return "a record must be a JSON object";
+  const auto is_number_or_null = [](const json& v) { return v.is_number() || v.is_null(); };
+  for (const char* key :
+       {"trial_id", "suite", "scenario", "outcome", "message", "version", "revision"}) {
+    if (r.contains(key) && !r[key].is_string()) return std::string("'") + key + "' is not a string";
+  }
+  if (r.contains("scenario_hash") && !r["scenario_hash"].is_string() &&
+      !r["scenario_hash"].is_null()) {
+    return "'scenario_hash' is not a string or null";
+  }
+  for (const char* key : {"trial_index", "seed"}) {
+    if (r.contains(key) && !r[key].is_number_unsigned()) {
+      return std::string("'") + key + "' is not a non-negative integer";
+    }
+  }
+  for (const char* key : {"grid_point", "repetition"}) {
+    if (r.contains(key) && !r[key].is_number_unsigned() && !r[key].is_null()) {
+      return std::string("'") + key + "' is not a non-negative integer or null";
+    }
+  }
+  for (const std::string& key : wall_time_fields()) {
+    if (r.contains(key) && !is_number_or_null(r[key])) return "'" + key + "' is not a number";
+  }
+  if (r.contains("parameters") && !r["parameters"].is_object()) {
+    return "'parameters' is not an object";
+  }
+  if (r.contains("flags")) {
+    const json& flags = r["flags"];
+    if (!flags.is_array() ||
+        !std::all_of(flags.begin(), flags.end(), [](const json& f) { return f.is_string(); })) {
+      return "'flags' is not a list of strings";
+    }
+  }
+  if (r.contains("metrics")) {
+    const json& metrics = r["metrics"];
+    if (!metrics.is_object()) return "'metrics' is not an object";
+    for (const auto& [key, value] : metrics.items()) {
+      // A number, null, or an object of them (per flipper, per mode).
+      const bool ok =
+          is_number_or_null(value) ||
+          (value.is_object() && std::all_of(value.begin(), value.end(), is_number_or_null));
+      if (!ok) return "metric '" + key + "' is not a number, null or an object of numbers";
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 const std::vector<std::string>& wall_time_fields() {
@@ -226,6 +278,12 @@ std::vector<json> read_records(const fs::path& file, size_t* dropped) {
       }
       throw core::FileError(file.string() + ":" + std::to_string(line_number) +
                             ": not a JSON record: " + e.what());
+    }
+    // Checked here, once, so that no reader meets a field of another type (nlohmann would
+    // throw type_error from deep inside it: an internal error instead of this message).
+    if (const std::string problem = record_shape_problem(records.back()); !problem.empty()) {
+      throw core::FileError(file.string() + ":" + std::to_string(line_number) +
+                            ": not a trial record: " + problem);
     }
   }
   return records;
