@@ -329,17 +329,28 @@ Piece make_mesh_piece(const MeshSpec& spec) {
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  // ValidateDataStructure first: assimp's importers pass on face indices beyond the vertex
-  // count (a PLY whose face list is shifted by one byte), and its later steps then read out
-  // of bounds (a crash); the check refuses the file instead.
-  const aiScene* scene =
-      importer.ReadFile(spec.file, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
-                                       aiProcess_JoinIdenticalVertices |
-                                       aiProcess_PreTransformVertices | aiProcess_SortByPType);
-  if (!scene) {
-    throw core::FileError("mesh file '" + spec.file +
-                          "' cannot be read: " + importer.GetErrorString());
+  // Read and validated first, post-processed once checked. ValidateDataStructure: assimp's
+  // importers pass on face indices beyond the vertex count (a PLY whose face list is shifted
+  // by one byte), which its later steps then read out of bounds (a crash).
+  const aiScene* scene = importer.ReadFile(spec.file, aiProcess_ValidateDataStructure);
+  const auto cannot_read = [&] {
+    return core::FileError("mesh file '" + spec.file +
+                           "' cannot be read: " + importer.GetErrorString());
+  };
+  if (!scene) throw cannot_read();
+  // A face without vertices (such a shifted PLY) passes validation but makes assimp count the
+  // mesh as polygons; Triangulate then fails an assertion, which aborts the process.
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      if (mesh->mFaces[f].mNumIndices == 0) {
+        throw core::FileError("mesh file '" + spec.file + "' has a face without vertices");
+      }
+    }
   }
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                       aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  if (!scene) throw cannot_read();
   Piece piece;
   const double scale = spec.unit_scale * spec.scale;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
