@@ -67,15 +67,22 @@ fs::path resolve_mesh(const std::string& filename, const fs::path& base, const s
 void read_mesh(const fs::path& file, const core::Vec3& scale, const std::string& where,
                std::vector<core::Vec3>& vertices, std::vector<std::array<uint32_t, 3>>& triangles) {
   Assimp::Importer importer;
-  // ValidateDataStructure: assimp passes on face indices beyond the vertex count, which its
-  // later steps and we would read out of bounds; the check refuses such a file.
-  const aiScene* scene =
-      importer.ReadFile(file.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate |
-                                           aiProcess_JoinIdenticalVertices);
-  if (scene == nullptr || scene->mRootNode == nullptr) {
-    throw core::FileError(where + ": cannot read mesh '" + file.string() +
-                          "': " + importer.GetErrorString());
+  // As the mesh terrain reads meshes (src/terrain/mesh_file.cpp): validated first, as assimp
+  // passes on face indices beyond the vertex count, and post-processed only without faces of
+  // no vertices, on which Triangulate fails an assertion that aborts the process.
+  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
+  const auto cannot_read = [&](const std::string& why) {
+    return core::FileError(where + ": cannot read mesh '" + file.string() + "': " + why);
+  };
+  if (scene == nullptr || scene->mRootNode == nullptr) throw cannot_read(importer.GetErrorString());
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    for (unsigned f = 0; f < scene->mMeshes[m]->mNumFaces; ++f) {
+      if (scene->mMeshes[m]->mFaces[f].mNumIndices == 0)
+        throw cannot_read("a face without vertices");
+    }
   }
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  if (scene == nullptr) throw cannot_read(importer.GetErrorString());
   std::function<void(const aiNode*, const aiMatrix4x4&)> walk = [&](const aiNode* node,
                                                                     const aiMatrix4x4& parent) {
     aiMatrix4x4 T = parent * node->mTransformation;
