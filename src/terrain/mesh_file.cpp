@@ -5,11 +5,13 @@
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
 #include <csetjmp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <sstream>
 
@@ -22,6 +24,11 @@ namespace crawlbench::terrain {
 using core::Vec3;
 
 namespace {
+
+// The most samples a heightmap may hold: 2048 x 2048 (a 100 m square at 5 cm). Its terrain mesh
+// takes some 70 bytes per sample, so this bounds one at about 300 MB; without a bound a PNG
+// header of a few bytes claiming 100000 x 100000 pixels asked for 10 GB before reading any.
+constexpr uint64_t kMaxHeightmapSamples = uint64_t{2048} * 2048;
 
 // A file that must exist and hold something; the message names it.
 void check_readable(const std::string& file, const char* what) {
@@ -99,15 +106,22 @@ std::string check_ply(const std::string& file) {
     }
   }
   if (!ended) return "has no PLY end_header";
-  if (format == "ascii") return "";
-  if (format != "binary_little_endian" && format != "binary_big_endian") {
+  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") {
     return "has an unknown PLY format '" + format + "'";
   }
-  const bool little = format == "binary_little_endian";
   const auto begin = in.tellg();
   in.seekg(0, std::ios::end);
   const uint64_t body = static_cast<uint64_t>(in.tellg() - begin);
   in.seekg(begin);
+  // Every element takes at least one byte of the body (a line, or a binary value), so a
+  // count above the body's size is a lie; assimp would loop that many times (a header of
+  // 10^15 vertices hangs it) and so would the walk below for elements without properties.
+  for (const Element& e : elements) {
+    if (e.count > body)
+      return "is truncated (its PLY header declares more elements than the body holds)";
+  }
+  if (format == "ascii") return "";
+  const bool little = format == "binary_little_endian";
   std::vector<unsigned char> data(body);
   in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(body));
   uint64_t at = 0;
@@ -123,9 +137,54 @@ std::string check_ply(const std::string& file) {
             const unsigned char byte = data[at + (little ? p.count_size - 1 - b : b)];
             n = n << 8 | byte;
           }
-          at += p.count_size + n * p.size;
+          at += p.count_size;
+          // n items must fit in what is left; checked before n * size can overflow.
+          if (n > (body - at) / static_cast<uint64_t>(p.size)) {
+            return "is truncated (a binary PLY body too short)";
+          }
+          at += n * p.size;
         }
         if (at > body) return "is truncated (a binary PLY body too short)";
+      }
+    }
+  }
+  return "";
+}
+
+// Looks at the lists of numbers of a Collada file (<p>, <vcount>, <float_array>, ...) and
+// reports one holding a character that cannot be part of its numbers ("" if there is none).
+// Assimp 5.2 loops on such a character in an index list, appending to the list until memory
+// runs out: a 2.8 KB file with one byte 0xA3 among its indices asked for 2.4 GB.
+std::string check_collada(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  // Index lists hold unsigned integers only: assimp loops on "13.12" there as on "13\xa3".
+  const auto is_index_char = [](unsigned char c) { return std::isdigit(c) || std::isspace(c); };
+  const auto is_integer_char = [&](unsigned char c) {
+    return is_index_char(c) || c == '-' || c == '+';
+  };
+  const auto is_real_char = [&](unsigned char c) {
+    return is_integer_char(c) || c == '.' || c == 'e' || c == 'E';
+  };
+  const std::vector<std::pair<std::string, std::function<bool(unsigned char)>>> lists = {
+      {"p", is_index_char},      {"v", is_index_char},           {"h", is_index_char},
+      {"vcount", is_index_char}, {"int_array", is_integer_char}, {"float_array", is_real_char}};
+  for (const auto& [tag, allowed] : lists) {
+    const std::string open = "<" + tag;
+    for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
+      const size_t after = at + open.size();
+      if (after >= text.size() ||
+          (text[after] != '>' && !std::isspace(static_cast<unsigned char>(text[after])))) {
+        continue;  // another tag that starts alike (<param>, <vertices>)
+      }
+      const size_t close = text.find('>', after);
+      if (close == std::string::npos || text[close - 1] == '/') continue;  // cut off, or empty
+      for (size_t i = close + 1; i < text.size() && text[i] != '<'; ++i) {
+        if (!allowed(static_cast<unsigned char>(text[i]))) {
+          return "has a character that does not belong in a Collada <" + tag + "> list";
+        }
       }
     }
   }
@@ -181,6 +240,12 @@ std::string read_png(const std::string& file, Grid& grid) {
     std::fclose(fp);
     return "is not a greyscale PNG (a heightmap needs one grey channel)";
   }
+  if (uint64_t{width} * height > kMaxHeightmapSamples) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    std::fclose(fp);
+    return "has too many samples (" + std::to_string(width) + " x " + std::to_string(height) +
+           "; at most " + std::to_string(kMaxHeightmapSamples) + ")";
+  }
   if (depth < 8) png_set_expand_gray_1_2_4_to_8(png);
   if (colour & PNG_COLOR_MASK_ALPHA) png_set_strip_alpha(png);
   png_read_update_info(png, info);
@@ -227,6 +292,10 @@ Grid read_csv(const std::string& file) {
         throw core::FileError("heightmap file '" + file + "' line " + std::to_string(line_number) +
                               ": '" + field + "' is not a number");
       }
+      if (grid.values.size() >= kMaxHeightmapSamples) {
+        throw core::FileError("heightmap file '" + file + "' has more than " +
+                              std::to_string(kMaxHeightmapSamples) + " values");
+      }
       grid.values.push_back(v);
       ++count;
     }
@@ -251,18 +320,37 @@ Piece make_mesh_piece(const MeshSpec& spec) {
     const std::string problem = check_ply(spec.file);
     if (!problem.empty()) throw core::FileError("mesh file '" + spec.file + "' " + problem);
   }
+  if (extension == ".dae") {
+    const std::string problem = check_collada(spec.file);
+    if (!problem.empty()) throw core::FileError("mesh file '" + spec.file + "' " + problem);
+  }
   Assimp::Importer importer;
   // Keep the file's own axes: no Collada up-axis rotation; the pose in the spec places it.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene =
-      importer.ReadFile(spec.file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                       aiProcess_PreTransformVertices | aiProcess_SortByPType);
-  if (!scene) {
-    throw core::FileError("mesh file '" + spec.file +
-                          "' cannot be read: " + importer.GetErrorString());
+  // Read and validated first, post-processed once checked. ValidateDataStructure: assimp's
+  // importers pass on face indices beyond the vertex count (a PLY whose face list is shifted
+  // by one byte), which its later steps then read out of bounds (a crash).
+  const aiScene* scene = importer.ReadFile(spec.file, aiProcess_ValidateDataStructure);
+  const auto cannot_read = [&] {
+    return core::FileError("mesh file '" + spec.file +
+                           "' cannot be read: " + importer.GetErrorString());
+  };
+  if (!scene) throw cannot_read();
+  // A face without vertices (such a shifted PLY) passes validation but makes assimp count the
+  // mesh as polygons; Triangulate then fails an assertion, which aborts the process.
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      if (mesh->mFaces[f].mNumIndices == 0) {
+        throw core::FileError("mesh file '" + spec.file + "' has a face without vertices");
+      }
+    }
   }
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                       aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  if (!scene) throw cannot_read();
   Piece piece;
   const double scale = spec.unit_scale * spec.scale;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
