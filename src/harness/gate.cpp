@@ -229,7 +229,7 @@ const GateScenario* GateRun::find(const std::string& name) const {
 
 GateRun gate_run_from_records(const json& context, const std::vector<json>& records) {
   const StatisticsConfig stats = statistics_of_context(context);
-  const auto order = context.value("scenario_order", std::vector<std::string>{});
+  const auto order = scenario_order_of_context(context);
   const json summary = summarize(records, order, stats);
   GateRun run;
   run.context = context;

@@ -213,7 +213,7 @@ void History::exec(const std::string& sql) {
 int64_t History::append_run(const fs::path& results_dir) {
   const json context = read_json_file(results_dir / "run.json");
   std::vector<json> records = read_records(results_dir / "trials.jsonl");
-  const auto order = context.value("scenario_order", std::vector<std::string>{});
+  const auto order = scenario_order_of_context(context);
   sort_records(records, order);
   const StatisticsConfig stats = statistics_of_context(context);
   const json summary = summarize(records, order, stats);

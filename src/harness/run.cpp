@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <ctime>
 #include <fstream>
 #include <map>
@@ -125,20 +126,53 @@ RecordMode record_mode_from_string(const std::string& text) {
 }
 
 StatisticsConfig statistics_of_context(const json& context) {
+  if (!context.is_object()) throw core::FileError("run.json: expected a JSON object");
   StatisticsConfig stats;
-  if (context.contains("statistics")) {
-    stats.confidence = context["statistics"].value("confidence", stats.confidence);
-    stats.reliability_confidence =
-        context["statistics"].value("reliability_confidence", stats.reliability_confidence);
-    stats.bins = context["statistics"].value("bins", stats.bins);
+  if (!context.contains("statistics")) return stats;
+  const json& block = context["statistics"];
+  if (!block.is_object()) {
+    throw core::FileError("run.json: \"statistics\" must be an object, got " + block.dump());
+  }
+  const auto level = [&block](const char* key, double& value) {
+    if (!block.contains(key)) return;
+    const json& v = block[key];
+    if (!v.is_number() || !(v.get<double>() > 0.0 && v.get<double>() < 1.0)) {
+      throw core::FileError(std::string("run.json: statistics.") + key +
+                            " must be a number in (0, 1), got " + v.dump());
+    }
+    value = v.get<double>();
+  };
+  level("confidence", stats.confidence);
+  level("reliability_confidence", stats.reliability_confidence);
+  if (block.contains("bins")) {
+    const json& v = block["bins"];
+    if (!v.is_number_integer() || v.get<int64_t>() < 1 || v.get<int64_t>() > 100) {
+      throw core::FileError("run.json: statistics.bins must be an integer in [1, 100], got " +
+                            v.dump());
+    }
+    stats.bins = static_cast<int>(v.get<int64_t>());
   }
   return stats;
 }
 
+std::vector<std::string> scenario_order_of_context(const json& context) {
+  std::vector<std::string> order;
+  if (!context.is_object() || !context.contains("scenario_order")) return order;
+  const json& list = context["scenario_order"];
+  const bool names = list.is_array() && std::all_of(list.begin(), list.end(),
+                                                    [](const json& n) { return n.is_string(); });
+  if (!names) {
+    throw core::FileError("run.json: \"scenario_order\" must be a list of scenario names, got " +
+                          list.dump());
+  }
+  for (const json& n : list) order.push_back(n.get<std::string>());
+  return order;
+}
+
 std::string write_summaries(const fs::path& dir) {
   const json context = read_json_file(dir / "run.json");
-  std::vector<std::string> order = context.value("scenario_order", std::vector<std::string>{});
   const StatisticsConfig stats = statistics_of_context(context);
+  std::vector<std::string> order = scenario_order_of_context(context);
   std::vector<json> records = read_records(dir / "trials.jsonl");
   sort_records(records, order);
   std::string lines;

@@ -61,7 +61,11 @@ struct RunReport {
 std::filesystem::path default_output_dir(const std::string& suite_name);
 
 /// The statistics block of a run.json (the suite's `statistics:`), defaults where absent.
+/// Throws core::FileError for a run.json that is not an object, or a block of the wrong shape
+/// or out of StatisticsConfig's ranges (a damaged or hand-edited file, not a crash).
 StatisticsConfig statistics_of_context(const nlohmann::json& context);
+/// run.json's scenario order (empty where absent); core::FileError unless a list of names.
+std::vector<std::string> scenario_order_of_context(const nlohmann::json& context);
 
 /// Runs (or lists) a suite. Throws core::InputError for bad input (suite, options, an output
 /// folder that belongs to another suite). `cancel` is polled; set it to stop cleanly.

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <thread>
 
@@ -177,6 +178,40 @@ TEST_F(Batch, ResumeAndMergeRefuseAnInputFileThatChanged) {
         << e.what();
   }
   EXPECT_FALSE(fs::exists(dir_ / "m" / "trials.jsonl"));
+}
+
+// A damaged or hand-edited run.json is bad input naming the field (exit 2), not a type_error
+// escaping as an internal error or a bin count converted from 1e300.
+TEST_F(Batch, ARunJsonOfTheWrongShapeIsAFileError) {
+  const fs::path suite = write_suite(kSuite);
+  run(suite, dir_ / "a", 2, {"step", {}, "", 0, 1});
+  const json good = json::parse(std::ifstream(dir_ / "a" / "run.json"));
+  EXPECT_NO_THROW(write_summaries(dir_ / "a"));
+  const auto with = [&](const std::function<void(json&)>& change) {
+    json context = good;
+    change(context);
+    std::ofstream(dir_ / "a" / "run.json") << context.dump();
+  };
+  const auto expect_file_error = [&](const std::string& field) {
+    try {
+      write_summaries(dir_ / "a");
+      ADD_FAILURE() << "accepted a run.json with a bad " << field;
+    } catch (const core::FileError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  with([](json& c) { c["statistics"]["bins"] = 1e300; });
+  expect_file_error("statistics.bins");
+  with([](json& c) { c["statistics"]["bins"] = -1; });
+  expect_file_error("statistics.bins");
+  with([](json& c) { c["statistics"]["confidence"] = "high"; });
+  expect_file_error("statistics.confidence");
+  with([](json& c) { c["statistics"] = 5; });
+  expect_file_error("\"statistics\"");
+  with([](json& c) { c["scenario_order"] = json::array({1, 2}); });
+  expect_file_error("\"scenario_order\"");
+  with([](json& c) { c = json::array(); });
+  expect_file_error("JSON object");
 }
 
 TEST_F(Batch, RunAndMergeCommandsParseTheirOptions) {
