@@ -242,10 +242,9 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
     }
     const std::vector<std::string> changed = input_differences(inputs_from_json(previous), inputs);
     if (!changed.empty()) {
-      std::string list;
-      for (const std::string& line : changed) list += "\n  " + line;
       throw core::InputError("cannot resume in " + dir.string() + ": the files the suite reads " +
-                             "changed since that run (first: that run, second: now):" + list);
+                             "changed since that run (first: that run, second: now):\n  " +
+                             core::join(changed, "\n  "));
     }
     size_t dropped = 0;
     const std::vector<json> previous_records = read_records(records_file, &dropped);
@@ -356,11 +355,9 @@ size_t merge_results(const std::vector<fs::path>& inputs, const fs::path& output
     const std::vector<std::string> changed =
         input_differences(inputs_from_json(first), inputs_from_json(context));
     if (!changed.empty()) {
-      std::string list;
-      for (const std::string& line : changed) list += "\n  " + line;
       throw core::InputError("cannot merge " + dir.string() + " with " + inputs[0].string() +
                              ": the files the suite reads differ (first: " + inputs[0].string() +
-                             ", second: " + dir.string() + "):" + list);
+                             ", second: " + dir.string() + "):\n  " + core::join(changed, "\n  "));
     }
     sources.push_back(
         {{"dir", dir.string()},
