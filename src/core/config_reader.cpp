@@ -1,11 +1,15 @@
 #include "core/config_reader.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <tuple>
+#include <unordered_map>
 
 #include "core/text.hpp"
 
@@ -68,6 +72,75 @@ bool blank_line(std::string& text, int line) {
   }
   return changed;
 }
+
+/// The most values a config file may stand for with its aliases expanded. The largest config
+/// of the repository holds a few thousand; a suite's trials come from distributions and grids,
+/// not from written-out values.
+constexpr uint64_t kMaxExpandedNodes = 1'000'000;
+
+/// Counts the nodes of a YAML text as its readers see them, every alias expanded, from the
+/// parser's events alone (linear in the text). An alias stands for a whole copy of its anchored
+/// node to everything that walks the tree, so nine lines of nested aliases (the "billion
+/// laughs") stand for 10^9 nodes: walked, merged or emitted, they exhaust memory and time.
+class ExpandedNodeCount : public YAML::EventHandler {
+ public:
+  explicit ExpandedNodeCount(uint64_t limit) : limit_(limit) {}
+  bool over() const { return over_; }
+  const YAML::Mark& where() const { return where_; }
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string&) override {
+    leaf(mark, anchor);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    const auto it = anchored_.find(anchor);
+    add(mark, it == anchored_.end() ? 1 : it->second);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    open_.push_back({1, anchor, mark});
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    open_.push_back({1, anchor, mark});
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Open {
+    uint64_t nodes;
+    YAML::anchor_t anchor;
+    YAML::Mark mark;
+  };
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    if (anchor != YAML::NullAnchor) anchored_[anchor] = 1;
+    add(mark, 1);
+  }
+  void close() {
+    const Open done = open_.back();
+    open_.pop_back();
+    if (done.anchor != YAML::NullAnchor) anchored_[done.anchor] = done.nodes;
+    add(done.mark, done.nodes);
+  }
+  // Saturates at limit + 1, so the sums cannot overflow however deep the nesting.
+  void add(const YAML::Mark& mark, uint64_t nodes) {
+    uint64_t& into = open_.empty() ? total_ : open_.back().nodes;
+    into = std::min(limit_ + 1, into + std::min(nodes, limit_ + 1));
+    if (into > limit_ && !over_) {
+      over_ = true;
+      where_ = mark;
+    }
+  }
+  uint64_t limit_, total_ = 0;
+  std::vector<Open> open_;
+  std::unordered_map<YAML::anchor_t, uint64_t> anchored_;
+  bool over_ = false;
+  YAML::Mark where_ = YAML::Mark::null_mark();
+};
 
 }  // namespace
 
@@ -463,6 +536,24 @@ void ConfigDocument::parse(std::string text) {
   // parser often notices a problem a line or two after its cause (an unclosed bracket), so the
   // line to blank is the one among the last three whose removal lets parsing get furthest.
   constexpr int kMaxSyntaxErrors = 10;
+  if (text.find('*') != std::string::npos) {
+    ExpandedNodeCount count(kMaxExpandedNodes);
+    try {
+      std::istringstream stream(text);
+      YAML::Parser parser(stream);
+      while (!count.over() && parser.HandleNextDocument(count)) {
+      }
+    } catch (const YAML::Exception&) {
+      // A syntax error: reported, with recovery, by the parse below.
+    }
+    if (count.over()) {
+      report(count.where(), "",
+             "YAML aliases expand this file to more than " + std::to_string(kMaxExpandedNodes) +
+                 " values (nested aliases multiply: '*name' stands for a whole copy of what "
+                 "'&name' marks); write the values out, or alias less");
+      return;
+    }
+  }
   for (int attempt = 0;; ++attempt) {
     try {
       root_ = YAML::Load(text);

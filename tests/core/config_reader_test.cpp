@@ -147,6 +147,36 @@ TEST(ConfigReader, NestedPathsAndSequences) {
   EXPECT_EQ(d[1].key_path, "items[1].x");
 }
 
+TEST(ConfigReader, AnAliasBombIsRefusedAtTheAliasThatCrossesTheLimit) {
+  // Nine levels of ten aliases each stand for 10^9 values; the reader never expands them.
+  std::string text = "a: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level <= 9; ++level) {
+    const std::string prev = "*l" + std::to_string(level - 1);
+    text += "l" + std::to_string(level) + ": &l" + std::to_string(level) + " [";
+    for (int i = 0; i < 10; ++i) text += (i ? ", " : "") + prev;
+    text += "]\n";
+  }
+  auto doc = ConfigDocument::load_string(text, "bomb.yaml");
+  EXPECT_FALSE(doc->parsed());
+  const auto& d = doc->diagnostics().kept();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_NE(d[0].message.find("aliases expand this file to more than 1000000 values"),
+            std::string::npos)
+      << d[0].message;
+  EXPECT_EQ(d[0].where.line, 6);  // l5 stands for 1,111,111 values: the limit falls inside it
+}
+
+TEST(ConfigReader, AliasesWithinTheLimitReadAsCopies) {
+  auto doc = ConfigDocument::load_string(
+      "base: &b {length_m: 2.5}\nitems: [*b, *b, {length_m: 1}]\n", "t.yaml");
+  ASSERT_TRUE(doc->parsed());
+  std::vector<double> lengths;
+  for (const ConfigNode& item : doc->root().child("items").elements()) {
+    lengths.push_back(read_sample(item).length_m);
+  }
+  EXPECT_EQ(lengths, (std::vector<double>{2.5, 2.5, 1.0}));
+}
+
 TEST(ConfigReader, RequireReportsMissingKey) {
   auto doc = ConfigDocument::load_string("a: 1\n", "t.yaml");
   EXPECT_TRUE(doc->root().require("a"));
