@@ -30,17 +30,37 @@ void check_suite_file(const std::filesystem::path& file) {
   const harness::SuiteSpec suite = harness::read_suite_file(file);
   const std::filesystem::path suite_dir = std::filesystem::absolute(suite.file).parent_path();
   core::Diagnostics problems;
-  for (const harness::TrialRef& ref : harness::expand_trials(suite, {})) {
-    if (ref.index >= suite.scenarios.at(ref.scenario).grid_points) continue;
-    try {
-      harness::check_trial_setup(harness::make_trial(suite, ref), suite_dir);
-    } catch (const core::ConfigError& e) {
-      for (const core::Diagnostic& d : e.diagnostics().kept()) problems.add(d);
-    } catch (const core::InputError& e) {
-      core::Diagnostic d;
-      d.where.file = suite.file.string();
-      d.message = e.what();  // names the trial
-      problems.add(d);
+  const auto report = [&](const std::string& message) {
+    core::Diagnostic d;
+    d.where.file = suite.file.string();
+    d.message = message;
+    problems.add(d);
+  };
+  const uint64_t trials = harness::count_trials(suite, {});
+  if (trials > harness::kMaxTrialsPerRun) {
+    report("the suite holds " + std::to_string(trials) + " trials; one run holds at most " +
+           std::to_string(harness::kMaxTrialsPerRun) +
+           ", so `run` refuses it whole (run it with --trials N, --filter or --shard)");
+  }
+  for (size_t s = 0; s < suite.scenarios.size(); ++s) {
+    const harness::ScenarioSpec& scenario = suite.scenarios[s];
+    // A run refuses more trials than this, so a grid this large cannot be run whole either.
+    if (scenario.grid_points > harness::kMaxTrialsPerRun) {
+      report("scenario '" + scenario.name + "' has " + std::to_string(scenario.grid_points) +
+             " grid points; one run holds at most " + std::to_string(harness::kMaxTrialsPerRun) +
+             " trials, so use fewer grid values (its grid points were not checked)");
+      continue;
+    }
+    for (uint64_t index = 0; index < scenario.grid_points; ++index) {
+      try {
+        harness::check_trial_setup(
+            harness::make_trial(suite, {s, index, harness::trial_id(scenario.name, index)}),
+            suite_dir);
+      } catch (const core::ConfigError& e) {
+        for (const core::Diagnostic& d : e.diagnostics().kept()) problems.add(d);
+      } catch (const core::InputError& e) {
+        report(e.what());  // names the trial
+      }
     }
   }
   if (!problems.empty()) throw core::ConfigError(problems);

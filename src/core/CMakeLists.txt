@@ -8,6 +8,6 @@ add_custom_target(crawlbench_build_info
   COMMENT "Stamping the build with its git revision")
 
 crawlbench_library(core
-  SOURCES config_reader.cpp rng.cpp text.cpp ${build_info_cpp}
-  DEPS Eigen3::Eigen yaml-cpp)
+  SOURCES config_reader.cpp files.cpp mesh_import.cpp rng.cpp text.cpp ${build_info_cpp}
+  DEPS Eigen3::Eigen yaml-cpp assimp::assimp)
 add_dependencies(crawlbench_core crawlbench_build_info)

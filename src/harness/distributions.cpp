@@ -4,6 +4,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "core/rng.hpp"
@@ -190,8 +191,15 @@ std::vector<GridAxis> find_grid_axes(const YAML::Node& tree) {
 }
 
 size_t grid_point_count(const std::vector<GridAxis>& axes) {
+  // Saturates: a grid with more points than size_t holds is refused by the run's trial limit.
   size_t n = 1;
-  for (const auto& axis : axes) n *= axis.values.size();
+  for (const auto& axis : axes) {
+    const size_t values = axis.values.size();
+    if (values != 0 && n > std::numeric_limits<size_t>::max() / values) {
+      return std::numeric_limits<size_t>::max();
+    }
+    n *= values;
+  }
   return n;
 }
 

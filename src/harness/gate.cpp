@@ -9,6 +9,7 @@
 
 #include "core/config_reader.hpp"
 #include "core/error.hpp"
+#include "core/files.hpp"
 #include "core/frames.hpp"
 #include "harness/aggregate.hpp"
 #include "harness/history.hpp"
@@ -114,7 +115,12 @@ GateTrial trial_from_json(const json& r, const std::string& where) {
 void attach_trials(GateRun& run, const json& trials, const std::string& where) {
   std::map<std::string, GateScenario*> by_name;
   for (GateScenario& s : run.scenarios) by_name[s.name] = &s;
+  if (!trials.is_array()) throw core::FileError(where + ": \"trials\" must be a list");
   for (const json& r : trials) {
+    if (!r.is_object() || (r.contains("scenario") && !r["scenario"].is_string())) {
+      throw core::FileError(where + ": a trial must be an object with a \"scenario\" name, got " +
+                            r.dump(-1, ' ', false, json::error_handler_t::replace));
+    }
     const std::string scenario = r.value("scenario", "");
     auto it = by_name.find(scenario);
     if (it == by_name.end()) {
@@ -228,6 +234,7 @@ const GateScenario* GateRun::find(const std::string& name) const {
 }
 
 GateRun gate_run_from_records(const json& context, const std::vector<json>& records) {
+  check_run_context(context, "run.json");
   const StatisticsConfig stats = statistics_of_context(context);
   const auto order = scenario_order_of_context(context);
   const json summary = summarize(records, order, stats);
@@ -260,9 +267,13 @@ GateRun read_gate_run(const fs::path& path) {
     throw core::InputError(path.string() +
                            " is neither a summary.json nor a baseline file (no \"scenarios\")");
   }
+  if (j.contains("kind") && !j["kind"].is_string()) {
+    throw core::FileError(path.string() + ": \"kind\" must be a string, got " + j["kind"].dump());
+  }
   GateRun run;
   run.source = path.string();
   run.context = j.value("context", json::object());
+  check_run_context(run.context, path.string() + ": context");
   for (const json& s : j["scenarios"]) {
     run.scenarios.push_back(scenario_from_summary(s, path.string()));
   }
@@ -597,13 +608,13 @@ int run_gate(const GateInvocation& inv, std::ostream& out, std::ostream& err) {
   if (!missing_baseline_note.empty())
     report.notes.insert(report.notes.begin(), missing_baseline_note);
 
-  write_file_atomically(dir / "gate.json", gate_json(report).dump(2) + "\n");
+  core::write_file_atomically(dir / "gate.json", gate_json(report).dump(2) + "\n");
   const std::string markdown = gate_markdown(report);
-  write_file_atomically(dir / "gate.md", markdown);
+  core::write_file_atomically(dir / "gate.md", markdown);
   const fs::path junit = inv.junit.empty() ? dir / "junit.xml" : inv.junit;
-  write_file_atomically(junit, junit_xml(report, candidate));
+  core::write_file_atomically(junit, junit_xml(report, candidate));
   if (!inv.markdown.empty()) {
-    write_file_atomically(inv.markdown, markdown);
+    core::write_file_atomically(inv.markdown, markdown);
   } else if (!inv.github_step_summary.empty()) {
     std::ofstream summary(inv.github_step_summary, std::ios::app);
     summary << markdown << "\n";
@@ -614,7 +625,7 @@ int run_gate(const GateInvocation& inv, std::ostream& out, std::ostream& err) {
   out << gate_text(report);
   if (!inv.update_baseline.empty()) {
     if (report.passed) {
-      write_file_atomically(inv.update_baseline, baseline_json(candidate).dump(1) + "\n");
+      core::write_file_atomically(inv.update_baseline, baseline_json(candidate).dump(1) + "\n");
       err << "gate: wrote baseline " << inv.update_baseline.string() << "\n";
     } else {
       err << "gate: baseline " << inv.update_baseline.string()

@@ -211,7 +211,7 @@ void History::exec(const std::string& sql) {
 }
 
 int64_t History::append_run(const fs::path& results_dir) {
-  const json context = read_json_file(results_dir / "run.json");
+  const json context = read_run_context(results_dir);
   std::vector<json> records = read_records(results_dir / "trials.jsonl");
   const auto order = scenario_order_of_context(context);
   sort_records(records, order);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/files.hpp"
 #include "core/robot_part.hpp"
 #include "harness/records.hpp"
 #include "perception/layer_export.hpp"
@@ -138,8 +139,8 @@ void MapDumper::write(const TickView& view, double requested_s) const {
     tick["algorithm1"] = flippers;
     if (i.map) perception::write_map_debug(*i.map, dir, "map");
   }
-  write_file_atomically(dir / "tick.json",
-                        tick.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  core::write_file_atomically(dir / "tick.json",
+                              tick.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
 }
 
 TickObserver map_dump_observer(std::shared_ptr<MapDumper> dumper) {

@@ -317,6 +317,10 @@ RecordWriter::~RecordWriter() {
 void RecordWriter::append(const json& record) {
   const std::string line = record_line(record);
   std::lock_guard<std::mutex> lock(mutex_);
+  // The folder's lock makes this the only writer, so the end of the file is where the line
+  // starts; a write the system refuses part of (a full disk) is cut back to it, and the file
+  // never holds half a record.
+  const off_t start = ::lseek(fd_, 0, SEEK_END);
   // One write() of the whole line on an O_APPEND descriptor: the kernel has it once write
   // returns, so SIGKILL of this process cannot lose it (only a machine crash could).
   size_t written = 0;
@@ -324,23 +328,17 @@ void RecordWriter::append(const json& record) {
     const ssize_t n = ::write(fd_, line.data() + written, line.size() - written);
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw core::FileError("cannot write " + file_.string() + ": " + std::strerror(errno));
+      const std::string reason = std::strerror(errno);
+      const bool cut_back = start >= 0 && ::ftruncate(fd_, start) == 0;
+      throw core::FileError("cannot write " + file_.string() + ": " + reason + " (trial " +
+                            record.value("trial_id", "?") + " is not recorded" +
+                            (cut_back || written == 0 ? ""
+                                                      : "; its partial line stays, and " +
+                                                            std::string("resume drops it")) +
+                            ")");
     }
     written += static_cast<size_t>(n);
   }
-}
-
-void write_file_atomically(const fs::path& file, const std::string& content) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw core::FileError("cannot write " + tmp.string());
-    out << content;
-    if (!out.flush()) throw core::FileError("cannot write " + tmp.string());
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) throw core::FileError("cannot rename " + tmp.string() + ": " + ec.message());
 }
 
 std::string records_csv(const std::vector<json>& records) {

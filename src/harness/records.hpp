@@ -60,9 +60,6 @@ class RecordWriter {
   std::filesystem::path file_;
 };
 
-/// Writes a file atomically (temporary file, then rename).
-void write_file_atomically(const std::filesystem::path& file, const std::string& content);
-
 /// The CSV view of records: fixed identity columns, then every metric and parameter
 /// (flattened with '.'), then the wall-time columns. RFC 4180 quoting.
 std::string records_csv(const std::vector<nlohmann::json>& records);

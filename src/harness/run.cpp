@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/files.hpp"
 #include "core/text.hpp"
 #include "core/version.hpp"
 #include "harness/aggregate.hpp"
@@ -68,7 +69,7 @@ json run_context(const SuiteSpec& suite, const std::vector<InputFile>& inputs,
 }
 
 void write_text(const fs::path& file, const std::string& text) {
-  write_file_atomically(file, text);
+  core::write_file_atomically(file, text);
 }
 
 std::string expanded_suite_file(const SuiteSpec& suite) {
@@ -96,10 +97,11 @@ Progress::Style progress_style(ProgressMode mode) {
   return isatty(STDERR_FILENO) ? Progress::Style::kBar : Progress::Style::kLines;
 }
 
-void print_list(const SuiteSpec& suite, const std::vector<TrialRef>& refs, std::ostream& out) {
-  out << refs.size() << " trials of suite '" << suite.name << "' (seed " << suite.seed << ", hash "
-      << suite.hash << ")\n";
-  for (const TrialRef& ref : refs) {
+// Streams: a suite of 10^9 trials lists in constant memory (and `| head` stops it early).
+uint64_t print_list(const SuiteSpec& suite, const TrialSelection& selection, std::ostream& out) {
+  out << count_trials(suite, selection) << " trials of suite '" << suite.name << "' (seed "
+      << suite.seed << ", hash " << suite.hash << ")\n";
+  return for_each_trial(suite, selection, [&](const TrialRef& ref) {
     std::string params;
     uint64_t seed = 0;
     try {
@@ -113,7 +115,7 @@ void print_list(const SuiteSpec& suite, const std::vector<TrialRef>& refs, std::
       params = std::string("  (does not resolve: ") + e.what() + ")";
     }
     out << ref.id << "  seed=" << seed << params << "\n";
-  }
+  });
 }
 
 }  // namespace
@@ -169,8 +171,56 @@ std::vector<std::string> scenario_order_of_context(const json& context) {
   return order;
 }
 
+void check_run_context(const json& context, const std::string& where) {
+  if (!context.is_object()) throw core::FileError(where + ": expected a JSON object");
+  const auto refuse = [&](const std::string& field, const char* expected, const json& got) {
+    throw core::FileError(where + ": \"" + field + "\" must be " + expected + ", got " +
+                          got.dump(-1, ' ', false, json::error_handler_t::replace));
+  };
+  for (const char* key :
+       {"tool", "version", "revision", "build_type", "compiler", "bullet_precision", "suite",
+        "suite_file", "suite_hash", "started_at", "host", "command_line", "merged_at"}) {
+    if (context.contains(key) && !context[key].is_string()) refuse(key, "a string", context[key]);
+  }
+  // Parsed text gives unsigned numbers; a context built in memory may hold signed ones.
+  const auto non_negative_integer = [](const json& v) {
+    return v.is_number_unsigned() || (v.is_number_integer() && v.get<int64_t>() >= 0);
+  };
+  if (context.contains("seed") && !non_negative_integer(context["seed"])) {
+    refuse("seed", "a non-negative integer", context["seed"]);
+  }
+  for (const char* key : {"selection", "mpi"}) {
+    if (context.contains(key) && !context[key].is_object()) refuse(key, "an object", context[key]);
+  }
+  if (context.contains("selection")) {
+    const json& selection = context["selection"];
+    if (selection.contains("shard") && !selection["shard"].is_string()) {
+      refuse("selection.shard", "a string", selection["shard"]);
+    }
+  }
+  if (context.contains("inputs")) {
+    const json& inputs = context["inputs"];
+    if (!inputs.is_array()) refuse("inputs", "a list", inputs);
+    for (const json& i : inputs) {
+      const bool ok = i.is_object() && i.contains("file") && i["file"].is_string() &&
+                      i.contains("hash") && i["hash"].is_string() &&
+                      (!i.contains("bytes") || non_negative_integer(i["bytes"]));
+      if (!ok) refuse("inputs", "a list of {file, hash, bytes}", i);
+    }
+  }
+  (void)statistics_of_context(context);
+  (void)scenario_order_of_context(context);
+}
+
+json read_run_context(const fs::path& dir) {
+  const fs::path file = dir / "run.json";
+  json context = read_json_file(file);
+  check_run_context(context, file.string());
+  return context;
+}
+
 std::string write_summaries(const fs::path& dir) {
-  const json context = read_json_file(dir / "run.json");
+  const json context = read_run_context(dir);
   const StatisticsConfig stats = statistics_of_context(context);
   std::vector<std::string> order = scenario_order_of_context(context);
   std::vector<json> records = read_records(dir / "trials.jsonl");
@@ -202,13 +252,13 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
   SuiteReadOptions read_options;
   read_options.terrain_dirs = options.terrain_dirs;
   const SuiteSpec suite = read_suite_file(options.suite_file, read_options);
-  std::vector<TrialRef> refs = expand_trials(suite, options.selection);
   RunReport report;
-  report.trials_total = refs.size();
   if (options.list) {
-    print_list(suite, refs, out);
+    report.trials_total = print_list(suite, options.selection, out);
     return report;
   }
+  std::vector<TrialRef> refs = expand_trials(suite, options.selection);
+  report.trials_total = refs.size();
   // Built before any file is written, so a suite the runner refuses leaves no half-made folder.
   std::unique_ptr<TrialRunner> runner = factory(suite);
   const std::vector<InputFile> inputs = suite_inputs(suite, *runner);
@@ -219,6 +269,10 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
   const fs::path records_file = dir / "trials.jsonl";
   std::set<std::string> done_ids;
   size_t done_successes = 0;
+  // Locked before anything is read or written in it: a second run into the folder (or a resume
+  // while the first still runs) is refused instead of interleaving records.
+  fs::create_directories(dir);
+  const core::FolderLock folder_lock(dir, "crawlbench run");
   std::error_code ec;
   const bool has_results = fs::exists(records_file, ec) || fs::exists(dir / "run.json", ec);
   if (has_results && !options.resume) {
@@ -226,7 +280,7 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
                            "that run, or choose another -o folder");
   }
   if (has_results) {
-    const json previous = read_json_file(dir / "run.json");
+    const json previous = read_run_context(dir);
     const core::BuildInfo& info = core::build_info();
     if (previous.value("suite_hash", "") != suite.hash) {
       throw core::InputError("cannot resume in " + dir.string() + ": it holds a run of another " +
@@ -255,10 +309,9 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
       lines += record_line(r);
     }
     // Rewrite without a line cut short by the kill, so appending starts on a fresh line.
-    write_file_atomically(records_file, lines);
+    core::write_file_atomically(records_file, lines);
     if (dropped) err << "resume: dropped " << dropped << " incomplete record(s)\n";
   } else {
-    fs::create_directories(dir);
     write_text(dir / "suite.yaml", expanded_suite_file(suite));
     write_text(dir / "run.json", run_context(suite, inputs, options, jobs)
                                          .dump(2, ' ', false, json::error_handler_t::replace) +
@@ -310,10 +363,19 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
     }
     progress.finished(success);
   };
-  if (options.executor) {
-    options.executor(suite, todo, *runner, scheduler, dir, on_finished);
-  } else {
-    run_trials(suite, todo, *runner, scheduler, on_finished);
+  try {
+    if (options.executor) {
+      options.executor(suite, todo, *runner, scheduler, dir, on_finished);
+    } else {
+      run_trials(suite, todo, *runner, scheduler, on_finished);
+    }
+  } catch (const core::FileError& e) {
+    progress.close();
+    // A full disk, say: every record in the file is whole, so the run can go on later.
+    throw core::FileError(std::string(e.what()) + "\nthe run stopped; " +
+                          std::to_string(report.trials_skipped + report.trials_run) + " of " +
+                          std::to_string(report.trials_total) + " trials are recorded in " +
+                          dir.string() + "; once the cause is fixed, run again with --resume");
   }
   progress.close();
   const std::string table = write_summaries(dir);
@@ -339,7 +401,7 @@ size_t merge_results(const std::vector<fs::path>& inputs, const fs::path& output
   size_t duplicates = 0, conflicts = 0;
   json sources = json::array();
   for (const fs::path& dir : inputs) {
-    const json context = read_json_file(dir / "run.json");
+    const json context = read_run_context(dir);
     if (first.is_null()) {
       first = context;
     } else {
@@ -376,18 +438,19 @@ size_t merge_results(const std::vector<fs::path>& inputs, const fs::path& output
       err << "merge: " << dir.string() << ": dropped " << dropped << " incomplete record\n";
   }
   fs::create_directories(output_dir);
+  const core::FolderLock folder_lock(output_dir, "crawlbench merge");
   if (fs::exists(output_dir / "trials.jsonl") &&
       std::find(inputs.begin(), inputs.end(), output_dir) == inputs.end()) {
     throw core::InputError(output_dir.string() + " already holds results; merge into a new folder");
   }
   std::string lines;
   for (const auto& [id, r] : by_id) lines += record_line(r);
-  write_file_atomically(output_dir / "trials.jsonl", lines);
+  core::write_file_atomically(output_dir / "trials.jsonl", lines);
   json context = first;
   context["merged_from"] = sources;
   context["merged_at"] = core::utc_timestamp();
-  write_file_atomically(output_dir / "run.json",
-                        context.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  core::write_file_atomically(output_dir / "run.json",
+                              context.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
   const fs::path suite_copy = inputs[0] / "suite.yaml";
   if (fs::exists(suite_copy) && !fs::equivalent(inputs[0], output_dir)) {
     fs::copy_file(suite_copy, output_dir / "suite.yaml", fs::copy_options::overwrite_existing);

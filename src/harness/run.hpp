@@ -67,6 +67,13 @@ StatisticsConfig statistics_of_context(const nlohmann::json& context);
 /// run.json's scenario order (empty where absent); core::FileError unless a list of names.
 std::vector<std::string> scenario_order_of_context(const nlohmann::json& context);
 
+/// Checks the shape of a run's context (run.json, or the "context" of a summary.json or a
+/// baseline): an object whose fields, where present, have the types run_context() writes, so
+/// readers may use json::value() on them. Throws core::FileError naming `where` and the field.
+void check_run_context(const nlohmann::json& context, const std::string& where);
+/// dir/run.json, read and checked (check_run_context).
+nlohmann::json read_run_context(const std::filesystem::path& dir);
+
 /// Runs (or lists) a suite. Throws core::InputError for bad input (suite, options, an output
 /// folder that belongs to another suite). `cancel` is polled; set it to stop cleanly.
 RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std::ostream& out,

@@ -173,7 +173,18 @@ void run_isolated(const SuiteSpec& suite, const std::vector<TrialRef>& trials,
           done.record["wall_time_s"] = elapsed;
           done.record["flags"].push_back("isolated_worker_failed");
         }
-        on_finished(std::move(done));
+        try {
+          on_finished(std::move(done));
+        } catch (...) {
+          // Recording failed (a full disk): the run stops, and no worker outlives it.
+          for (auto& [pid, other] : active) {
+            if (pid == it->first) continue;
+            ::kill(pid, SIGKILL);
+            ::waitpid(pid, nullptr, 0);
+            if (other.fd >= 0) ::close(other.fd);
+          }
+          throw;
+        }
       }
       it = active.erase(it);
     }

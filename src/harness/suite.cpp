@@ -2,14 +2,18 @@
 
 #include <fnmatch.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "core/rng.hpp"
+#include "core/text.hpp"
 
 namespace crawlbench::harness {
 namespace {
@@ -492,60 +496,183 @@ std::vector<std::string> filter_patterns(const std::string& filter) {
 
 }  // namespace
 
-std::vector<TrialRef> expand_trials(const SuiteSpec& suite, const TrialSelection& selection) {
-  const std::vector<std::string> patterns = filter_patterns(selection.filter);
-  const auto selected = [&patterns](const std::string& scenario, const std::string& id) {
-    if (patterns.empty()) return true;
-    for (const std::string& p : patterns) {
-      if (glob_match(p, scenario) || glob_match(p, id)) return true;
-    }
-    return false;
-  };
-  std::vector<TrialRef> all;
-  for (size_t s = 0; s < suite.scenarios.size(); ++s) {
-    const ScenarioSpec& scenario = suite.scenarios[s];
-    const uint64_t reps = selection.trials.value_or(scenario.trials);
-    const uint64_t count = reps * scenario.grid_points;
-    for (uint64_t i = 0; i < count; ++i) {
-      TrialRef ref{s, i, trial_id(scenario.name, i)};
-      if (!selection.trial_id.empty() && ref.id != selection.trial_id) continue;
-      if (!selected(scenario.name, ref.id)) continue;
-      all.push_back(std::move(ref));
+uint64_t ScenarioSpec::trial_count() const {
+  if (grid_points != 0 && trials > std::numeric_limits<uint64_t>::max() / grid_points) {
+    return std::numeric_limits<uint64_t>::max();
+  }
+  return trials * grid_points;
+}
+
+namespace {
+
+uint64_t saturating_add(uint64_t a, uint64_t b) {
+  return a > std::numeric_limits<uint64_t>::max() - b ? std::numeric_limits<uint64_t>::max()
+                                                      : a + b;
+}
+
+/// The repetitions and trial count of a scenario under a selection's --trials.
+uint64_t selected_count(const ScenarioSpec& scenario, const TrialSelection& selection) {
+  ScenarioSpec counted;
+  counted.trials = selection.trials.value_or(scenario.trials);
+  counted.grid_points = scenario.grid_points;
+  return counted.trial_count();
+}
+
+class TrialFilter {
+ public:
+  explicit TrialFilter(const std::string& filter) : patterns_(filter_patterns(filter)) {}
+  bool empty() const { return patterns_.empty(); }
+  bool matches_name(const std::string& scenario) const {
+    return std::any_of(patterns_.begin(), patterns_.end(),
+                       [&](const std::string& p) { return glob_match(p, scenario); });
+  }
+  /// False when no pattern can match a trial id ("name#index") without matching the name: a
+  /// pattern without '#' or wildcards is a plain name. Spares matching 10^9 ids one by one.
+  bool may_match_ids() const {
+    return std::any_of(patterns_.begin(), patterns_.end(), [](const std::string& p) {
+      return p.find_first_of("#*?[") != std::string::npos;
+    });
+  }
+  bool selects(const std::string& scenario, const std::string& id) const {
+    return empty() || matches_name(scenario) ||
+           std::any_of(patterns_.begin(), patterns_.end(),
+                       [&](const std::string& p) { return glob_match(p, id); });
+  }
+
+ private:
+  std::vector<std::string> patterns_;
+};
+
+/// The one trial a --trial id names; it may lie beyond the suite's count (a trial of a run with
+/// --trials N).
+TrialRef named_trial(const SuiteSpec& suite, const std::string& id) {
+  const auto hash = id.rfind('#');
+  if (hash != std::string::npos) {
+    const std::string name = id.substr(0, hash);
+    for (size_t s = 0; s < suite.scenarios.size(); ++s) {
+      if (suite.scenarios[s].name != name) continue;
+      try {
+        return {s, std::stoull(id.substr(hash + 1)), id};
+      } catch (const std::exception&) {
+      }
     }
   }
-  if (!patterns.empty() && all.empty() && selection.trial_id.empty()) {
-    std::string names;
-    for (const ScenarioSpec& scenario : suite.scenarios) {
-      names += (names.empty() ? "" : ", ") + scenario.name;
+  throw core::InputError("no trial '" + id + "' in the suite");
+}
+
+uint64_t shard_share(uint64_t narrowed, const TrialSelection& selection) {
+  if (selection.shard_count <= 1) return narrowed;
+  if (narrowed <= selection.shard_index) return 0;
+  return (narrowed - selection.shard_index - 1) / selection.shard_count + 1;
+}
+
+std::string too_many_trials(const SuiteSpec& suite, const TrialSelection& selection,
+                            uint64_t count) {
+  // The simulated time is bounded by each scenario's time limit (of its first trial).
+  double simulated_s = 0.0;
+  std::ostringstream per_scenario;
+  for (size_t s = 0; s < suite.scenarios.size(); ++s) {
+    const ScenarioSpec& scenario = suite.scenarios[s];
+    const uint64_t n = selected_count(scenario, selection);
+    per_scenario << (s ? ", " : "") << scenario.name << " " << n;
+    try {
+      simulated_s += static_cast<double>(n) *
+                     make_trial(suite, {s, 0, trial_id(scenario.name, 0)}).success.time_limit_s;
+    } catch (const std::exception&) {
     }
+  }
+  // About the closed loop's rate on rubble per core (src/sim/README.md); stairs run faster,
+  // the LiDAR map slower.
+  constexpr double kRealTimeFactorPerCore = 5.0;
+  const double cores = std::max(1u, std::thread::hardware_concurrency());
+  const double hours = simulated_s / (kRealTimeFactorPerCore * cores) / 3600.0;
+  std::ostringstream wall;
+  wall.precision(3);
+  if (hours < 48) {
+    wall << hours << " hours";
+  } else if (hours < 2 * 8766) {
+    wall << hours / 24 << " days";
+  } else {
+    wall << hours / 8766 << " years";
+  }
+  std::ostringstream out;
+  out.precision(3);
+  out << "the selection holds " << (count == std::numeric_limits<uint64_t>::max() ? "over " : "")
+      << count << " trials (" << per_scenario.str() << "); one run holds at most "
+      << kMaxTrialsPerRun << " (its summary, the gate and merge read every record into memory). "
+      << "Up to " << simulated_s << " s of simulated time: about " << wall.str() << " on this "
+      << "machine's " << cores << " cores at " << kRealTimeFactorPerCore
+      << "x real time per core. Narrow it with --trials N (repetitions of each grid point), "
+      << "--filter or --shard, or use fewer grid values";
+  return out.str();
+}
+
+}  // namespace
+
+uint64_t for_each_trial(const SuiteSpec& suite, const TrialSelection& selection,
+                        const std::function<void(const TrialRef&)>& visit) {
+  uint64_t narrowed = 0, visited = 0;
+  const auto offer = [&](TrialRef ref) {
+    const bool mine =
+        selection.shard_count <= 1 || narrowed % selection.shard_count == selection.shard_index;
+    ++narrowed;
+    if (!mine) return;
+    ++visited;
+    visit(ref);
+  };
+  if (!selection.trial_id.empty()) {
+    offer(named_trial(suite, selection.trial_id));
+    return visited;
+  }
+  const TrialFilter filter(selection.filter);
+  for (size_t s = 0; s < suite.scenarios.size(); ++s) {
+    const ScenarioSpec& scenario = suite.scenarios[s];
+    const bool every_trial = filter.empty() || filter.matches_name(scenario.name);
+    if (!every_trial && !filter.may_match_ids()) continue;
+    const uint64_t count = selected_count(scenario, selection);
+    for (uint64_t i = 0; i < count; ++i) {
+      TrialRef ref{s, i, trial_id(scenario.name, i)};
+      if (every_trial || filter.selects(scenario.name, ref.id)) offer(std::move(ref));
+    }
+  }
+  if (!filter.empty() && narrowed == 0) {
+    std::vector<std::string> names;
+    for (const ScenarioSpec& scenario : suite.scenarios) names.push_back(scenario.name);
     throw core::InputError("--filter '" + selection.filter +
                            "' matches no scenario or trial (patterns: fnmatch globs over "
                            "scenario names and trial ids, comma-separated); the suite's "
                            "scenarios: " +
-                           names);
+                           core::join(names, ", "));
   }
-  if (!selection.trial_id.empty() && all.empty()) {
-    // --trial may name a trial beyond the suite's count (e.g. one run with --trials N).
-    const auto hash = selection.trial_id.rfind('#');
-    if (hash != std::string::npos) {
-      const std::string name = selection.trial_id.substr(0, hash);
-      for (size_t s = 0; s < suite.scenarios.size(); ++s) {
-        if (suite.scenarios[s].name != name) continue;
-        try {
-          const uint64_t index = std::stoull(selection.trial_id.substr(hash + 1));
-          all.push_back({s, index, selection.trial_id});
-        } catch (const std::exception&) {
-        }
-      }
+  return visited;
+}
+
+uint64_t count_trials(const SuiteSpec& suite, const TrialSelection& selection) {
+  if (!selection.trial_id.empty()) return for_each_trial(suite, selection, [](const TrialRef&) {});
+  const TrialFilter filter(selection.filter);
+  uint64_t narrowed = 0;
+  for (size_t s = 0; s < suite.scenarios.size(); ++s) {
+    const ScenarioSpec& scenario = suite.scenarios[s];
+    const uint64_t count = selected_count(scenario, selection);
+    if (filter.empty() || filter.matches_name(scenario.name)) {
+      narrowed = saturating_add(narrowed, count);
+      continue;
     }
-    if (all.empty()) throw core::InputError("no trial '" + selection.trial_id + "' in the suite");
+    if (!filter.may_match_ids()) continue;
+    for (uint64_t i = 0; i < count; ++i) {
+      if (filter.selects(scenario.name, trial_id(scenario.name, i))) ++narrowed;
+    }
   }
-  if (selection.shard_count <= 1) return all;
-  std::vector<TrialRef> shard;
-  for (size_t i = selection.shard_index; i < all.size(); i += selection.shard_count) {
-    shard.push_back(all[i]);
-  }
-  return shard;
+  return shard_share(narrowed, selection);
+}
+
+std::vector<TrialRef> expand_trials(const SuiteSpec& suite, const TrialSelection& selection) {
+  const uint64_t count = count_trials(suite, selection);
+  if (count > kMaxTrialsPerRun) throw core::InputError(too_many_trials(suite, selection, count));
+  std::vector<TrialRef> all;
+  all.reserve(count);
+  for_each_trial(suite, selection, [&all](const TrialRef& ref) { all.push_back(ref); });
+  return all;
 }
 
 Trial make_trial(const SuiteSpec& suite, const TrialRef& ref) {

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,7 +59,8 @@ struct ScenarioSpec {
   std::string terrain_name;    ///< the terrains/ name, empty for an inline terrain
   core::SourceLocation where;  ///< where the scenario was written
   std::shared_ptr<const KeyLocations> key_locations;  ///< where its trial keys were written
-  uint64_t trial_count() const { return trials * grid_points; }
+  /// trials * grid_points, saturating at UINT64_MAX (a suite that large is refused by runs).
+  uint64_t trial_count() const;
 };
 
 /// A suite: immutable once read, shared by every worker.
@@ -106,9 +108,24 @@ struct TrialRef {
   std::string id;
 };
 
+/// The most trials one run, one results folder, may hold: its summary, the gate and merge read
+/// every record into memory (a record is about 2 KB of JSON text and several times that parsed),
+/// so a full folder needs some GB. Larger studies are split into suites or narrowed.
+constexpr uint64_t kMaxTrialsPerRun = 1'000'000;
+
 /// The trials of a suite in canonical order (scenario order, then index), narrowed by the
-/// selection. Sharding takes every shard_count-th trial of the narrowed list.
+/// selection. Sharding takes every shard_count-th trial of the narrowed list. Throws InputError
+/// when the selection holds more than kMaxTrialsPerRun trials, saying how long they would run.
 std::vector<TrialRef> expand_trials(const SuiteSpec& suite, const TrialSelection& selection);
+
+/// Calls `visit` with each trial expand_trials would return, in the same order, holding one at a
+/// time (for listing a suite of any size), and returns how many there were. No limit.
+uint64_t for_each_trial(const SuiteSpec& suite, const TrialSelection& selection,
+                        const std::function<void(const TrialRef&)>& visit);
+
+/// How many trials expand_trials would return, without listing them when no filter names trial
+/// ids (a filter that does is matched id by id, in constant memory).
+uint64_t count_trials(const SuiteSpec& suite, const TrialSelection& selection);
 
 /// "scenario#index".
 std::string trial_id(const std::string& scenario, uint64_t index);

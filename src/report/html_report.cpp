@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/files.hpp"
 #include "core/frames.hpp"
 #include "core/text.hpp"
 #include "harness/records.hpp"
@@ -444,11 +445,7 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
        "Angles in degrees; rates with Wilson intervals at the suite's confidence.</p>\n";
   h << "</body></html>\n";
 
-  std::ofstream out(stats.file, std::ios::binary | std::ios::trunc);
-  if (!out) throw core::FileError("cannot write '" + stats.file.string() + "'");
-  out << h.str();
-  out.close();
-  if (!out) throw core::FileError("cannot write '" + stats.file.string() + "'");
+  core::write_file_atomically(stats.file, h.str());
   return stats;
 }
 

@@ -11,6 +11,7 @@
 #include "core/robot_part.hpp"
 #include "harness/distributions.hpp"
 #include "harness/records.hpp"
+#include "harness/run.hpp"
 #include "harness/simulation_runner.hpp"
 #include "terrain/terrain_spec.hpp"
 
@@ -226,7 +227,7 @@ ResultsFolder::ResultsFolder(fs::path dir) : dir_(std::move(dir)) {
                           "trials.jsonl)");
   }
   records_ = harness::read_records(records_file);
-  context_ = read_json_if_exists(dir_ / "run.json");
+  context_ = fs::exists(dir_ / "run.json") ? harness::read_run_context(dir_) : json::object();
   summary_ = read_json_if_exists(dir_ / "summary.json");
 }
 

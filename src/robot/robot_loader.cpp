@@ -4,7 +4,6 @@
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 
-#include <assimp/Importer.hpp>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -12,6 +11,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/mesh_import.hpp"
 #include "core/robot_part.hpp"
 #include "robot/robot_model.hpp"
 #include "robot/tessellate.hpp"
@@ -66,23 +66,15 @@ fs::path resolve_mesh(const std::string& filename, const fs::path& base, const s
 /// Reads every triangle of a mesh file, in the file's frame, scaled.
 void read_mesh(const fs::path& file, const core::Vec3& scale, const std::string& where,
                std::vector<core::Vec3>& vertices, std::vector<std::array<uint32_t, 3>>& triangles) {
-  Assimp::Importer importer;
-  // As the mesh terrain reads meshes (src/terrain/mesh_file.cpp): validated first, as assimp
-  // passes on face indices beyond the vertex count, and post-processed only without faces of
-  // no vertices, on which Triangulate fails an assertion that aborts the process.
-  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
-  const auto cannot_read = [&](const std::string& why) {
-    return core::FileError(where + ": cannot read mesh '" + file.string() + "': " + why);
-  };
-  if (scene == nullptr || scene->mRootNode == nullptr) throw cannot_read(importer.GetErrorString());
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    for (unsigned f = 0; f < scene->mMeshes[m]->mNumFaces; ++f) {
-      if (scene->mMeshes[m]->mFaces[f].mNumIndices == 0)
-        throw cannot_read("a face without vertices");
-    }
+  std::unique_ptr<core::MeshImport> mesh_file;
+  try {
+    mesh_file = std::make_unique<core::MeshImport>(
+        file,
+        core::MeshImport::Options{aiProcess_Triangulate | aiProcess_JoinIdenticalVertices, false});
+  } catch (const core::FileError& e) {
+    throw core::FileError(where + ": " + e.what());
   }
-  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
-  if (scene == nullptr) throw cannot_read(importer.GetErrorString());
+  const aiScene* scene = &mesh_file->scene();
   std::function<void(const aiNode*, const aiMatrix4x4&)> walk = [&](const aiNode* node,
                                                                     const aiMatrix4x4& parent) {
     aiMatrix4x4 T = parent * node->mTransformation;

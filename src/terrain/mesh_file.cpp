@@ -4,7 +4,6 @@
 #include <png.h>
 
 #include <algorithm>
-#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
 #include <csetjmp>
@@ -16,6 +15,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/mesh_import.hpp"
 #include "terrain/course.hpp"
 #include "terrain/mesh_builder.hpp"
 
@@ -42,153 +42,6 @@ void check_readable(const std::string& file, const char* what) {
   const auto size = std::filesystem::file_size(file, ec);
   if (ec) throw core::FileError(std::string(what) + " file '" + file + "' cannot be read");
   if (size == 0) throw core::FileError(std::string(what) + " file '" + file + "' is empty");
-}
-
-// Walks the header and body of a PLY file and reports a problem ("" if it is whole). Assimp 5.2
-// loops forever or crashes on some truncated binary PLY files, so they are checked first.
-std::string check_ply(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("ply", 0) != 0) return "is not a PLY file";
-  struct Property {
-    int size = 0;        // bytes of a scalar, or of a list's items
-    int count_size = 0;  // > 0 for a list: bytes of its length
-  };
-  struct Element {
-    uint64_t count = 0;
-    std::vector<Property> properties;
-  };
-  const auto type_size = [](const std::string& t) {
-    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
-        t == "float32") {
-      return 4;
-    }
-    if (t == "double" || t == "float64") return 8;
-    return 0;
-  };
-  std::vector<Element> elements;
-  std::string format;
-  bool ended = false;
-  for (int lines = 0; lines < 10000 && std::getline(in, line); ++lines) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream words(line);
-    std::string word;
-    words >> word;
-    if (word == "format") {
-      words >> format;
-    } else if (word == "element") {
-      Element e;
-      std::string name;
-      if (!(words >> name >> e.count)) return "has a bad PLY element line";
-      elements.push_back(e);
-    } else if (word == "property") {
-      if (elements.empty()) return "has a PLY property before any element";
-      std::string type;
-      words >> type;
-      Property p;
-      if (type == "list") {
-        std::string count_type, item_type;
-        words >> count_type >> item_type;
-        p.count_size = type_size(count_type);
-        p.size = type_size(item_type);
-        if (p.count_size == 0) return "has an unknown PLY list type";
-      } else {
-        p.size = type_size(type);
-      }
-      if (p.size == 0) return "has an unknown PLY property type";
-      elements.back().properties.push_back(p);
-    } else if (word == "end_header") {
-      ended = true;
-      break;
-    }
-  }
-  if (!ended) return "has no PLY end_header";
-  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") {
-    return "has an unknown PLY format '" + format + "'";
-  }
-  const auto begin = in.tellg();
-  in.seekg(0, std::ios::end);
-  const uint64_t body = static_cast<uint64_t>(in.tellg() - begin);
-  in.seekg(begin);
-  // Every element takes at least one byte of the body (a line, or a binary value), so a
-  // count above the body's size is a lie; assimp would loop that many times (a header of
-  // 10^15 vertices hangs it) and so would the walk below for elements without properties.
-  for (const Element& e : elements) {
-    if (e.count > body)
-      return "is truncated (its PLY header declares more elements than the body holds)";
-  }
-  if (format == "ascii") return "";
-  const bool little = format == "binary_little_endian";
-  std::vector<unsigned char> data(body);
-  in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(body));
-  uint64_t at = 0;
-  for (const Element& e : elements) {
-    for (uint64_t k = 0; k < e.count; ++k) {
-      for (const Property& p : e.properties) {
-        if (p.count_size == 0) {
-          at += p.size;
-        } else {
-          if (at + p.count_size > body) return "is truncated (a binary PLY body too short)";
-          uint64_t n = 0;
-          for (int b = 0; b < p.count_size; ++b) {
-            const unsigned char byte = data[at + (little ? p.count_size - 1 - b : b)];
-            n = n << 8 | byte;
-          }
-          at += p.count_size;
-          // n items must fit in what is left; checked before n * size can overflow.
-          if (n > (body - at) / static_cast<uint64_t>(p.size)) {
-            return "is truncated (a binary PLY body too short)";
-          }
-          at += n * p.size;
-        }
-        if (at > body) return "is truncated (a binary PLY body too short)";
-      }
-    }
-  }
-  return "";
-}
-
-// Looks at the lists of numbers of a Collada file (<p>, <vcount>, <float_array>, ...) and
-// reports one holding a character that cannot be part of its numbers ("" if there is none).
-// Assimp 5.2 loops on such a character in an index list, appending to the list until memory
-// runs out: a 2.8 KB file with one byte 0xA3 among its indices asked for 2.4 GB.
-std::string check_collada(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  // Index lists hold unsigned integers only: assimp loops on "13.12" there as on "13\xa3".
-  const auto is_index_char = [](unsigned char c) { return std::isdigit(c) || std::isspace(c); };
-  const auto is_integer_char = [&](unsigned char c) {
-    return is_index_char(c) || c == '-' || c == '+';
-  };
-  const auto is_real_char = [&](unsigned char c) {
-    return is_integer_char(c) || c == '.' || c == 'e' || c == 'E';
-  };
-  const std::vector<std::pair<std::string, std::function<bool(unsigned char)>>> lists = {
-      {"p", is_index_char},      {"v", is_index_char},           {"h", is_index_char},
-      {"vcount", is_index_char}, {"int_array", is_integer_char}, {"float_array", is_real_char}};
-  for (const auto& [tag, allowed] : lists) {
-    const std::string open = "<" + tag;
-    for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
-      const size_t after = at + open.size();
-      if (after >= text.size() ||
-          (text[after] != '>' && !std::isspace(static_cast<unsigned char>(text[after])))) {
-        continue;  // another tag that starts alike (<param>, <vertices>)
-      }
-      const size_t close = text.find('>', after);
-      if (close == std::string::npos || text[close - 1] == '/') continue;  // cut off, or empty
-      for (size_t i = close + 1; i < text.size() && text[i] != '<'; ++i) {
-        if (!allowed(static_cast<unsigned char>(text[i]))) {
-          return "has a character that does not belong in a Collada <" + tag + "> list";
-        }
-      }
-    }
-  }
-  return "";
 }
 
 // A grid of heights: values[r * columns + c], row 0 at +y.
@@ -314,43 +167,12 @@ Grid read_csv(const std::string& file) {
 
 Piece make_mesh_piece(const MeshSpec& spec) {
   check_readable(spec.file, "mesh");
-  std::string extension = std::filesystem::path(spec.file).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
-  if (extension == ".ply") {
-    const std::string problem = check_ply(spec.file);
-    if (!problem.empty()) throw core::FileError("mesh file '" + spec.file + "' " + problem);
-  }
-  if (extension == ".dae") {
-    const std::string problem = check_collada(spec.file);
-    if (!problem.empty()) throw core::FileError("mesh file '" + spec.file + "' " + problem);
-  }
-  Assimp::Importer importer;
   // Keep the file's own axes: no Collada up-axis rotation; the pose in the spec places it.
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
-                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  // Read and validated first, post-processed once checked. ValidateDataStructure: assimp's
-  // importers pass on face indices beyond the vertex count (a PLY whose face list is shifted
-  // by one byte), which its later steps then read out of bounds (a crash).
-  const aiScene* scene = importer.ReadFile(spec.file, aiProcess_ValidateDataStructure);
-  const auto cannot_read = [&] {
-    return core::FileError("mesh file '" + spec.file +
-                           "' cannot be read: " + importer.GetErrorString());
-  };
-  if (!scene) throw cannot_read();
-  // A face without vertices (such a shifted PLY) passes validation but makes assimp count the
-  // mesh as polygons; Triangulate then fails an assertion, which aborts the process.
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[m];
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      if (mesh->mFaces[f].mNumIndices == 0) {
-        throw core::FileError("mesh file '" + spec.file + "' has a face without vertices");
-      }
-    }
-  }
-  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                       aiProcess_PreTransformVertices | aiProcess_SortByPType);
-  if (!scene) throw cannot_read();
+  const core::MeshImport file(spec.file,
+                              {aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                   aiProcess_PreTransformVertices | aiProcess_SortByPType,
+                               /*ignore_collada_up_axis=*/true});
+  const aiScene* scene = &file.scene();
   Piece piece;
   const double scale = spec.unit_scale * spec.scale;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {

@@ -10,6 +10,7 @@
 #include "harness/aggregate.hpp"
 #include "harness/gate.hpp"
 #include "harness/records.hpp"
+#include "harness/run.hpp"
 #include "harness/suite.hpp"
 
 namespace crawlbench::fuzz {
@@ -44,46 +45,13 @@ void gate_on(const harness::GateRun& run) {
 void as_records(const std::filesystem::path& file, const json& context) {
   size_t dropped = 0;
   std::vector<json> records = harness::read_records(file, &dropped);
-  harness::sort_records(records, context.value("scenario_order", std::vector<std::string>{}));
+  harness::check_run_context(context, "run.json");
+  harness::sort_records(records, harness::scenario_order_of_context(context));
   for (const json& r : records) (void)harness::record_line(r);
   (void)harness::records_csv(records);
   const json summary = harness::summarize(records, {}, harness::StatisticsConfig{});
   (void)harness::summary_markdown(summary);
   gate_on(harness::gate_run_from_records(context, records));
-}
-
-// OPEN FINDING, in code this branch leaves to its owner (src/harness/run.cpp and gate.cpp are
-// being changed elsewhere): statistics_of_context() and gate_run_from_records() read run.json
-// with json::value(), which throws json::type_error (an internal error, exit 3) when
-// "statistics" is not an object of numbers or "scenario_order" is not a list of strings, and
-// converts a "bins" of 1e300 to int (undefined behaviour); a "bins" of -1 becomes 2^64 bins. Until
-// they check, only contexts of the shape they expect are fuzzed; the rest of the text is fuzzed all
-// the same.
-bool context_of_expected_shape(const json& context) {
-  if (context.contains("scenario_order")) {
-    const json& order = context["scenario_order"];
-    if (!order.is_array()) return false;
-    for (const json& name : order) {
-      if (!name.is_string()) return false;
-    }
-  }
-  if (context.contains("statistics")) {
-    const json& stats = context["statistics"];
-    if (!stats.is_object()) return false;
-    // ... nor are the values checked against StatisticsConfig's ranges.
-    for (const char* key : {"confidence", "reliability_confidence"}) {
-      if (!stats.contains(key)) continue;
-      if (!stats[key].is_number()) return false;
-      const double level = stats[key].get<double>();
-      if (!(level > 0.0 && level < 1.0)) return false;
-    }
-    if (stats.contains("bins")) {
-      if (!stats["bins"].is_number_integer()) return false;
-      const int64_t bins = stats["bins"].get<int64_t>();
-      if (bins < 1 || bins > 100) return false;
-    }
-  }
-  return true;
 }
 
 }  // namespace
@@ -100,7 +68,7 @@ void results_body(const uint8_t* data, size_t size) {
     note_refusal(e);
   }
   const json whole = json::parse(text, nullptr, false);
-  if (whole.is_object() && context_of_expected_shape(whole)) {
+  if (whole.is_object()) {
     try {
       as_records(file, whole);
     } catch (const core::InputError& e) {

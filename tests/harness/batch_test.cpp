@@ -1,13 +1,16 @@
 // The harness end to end with the synthetic test runner (no physics): determinism across -j
-// and shards, resume after SIGKILL, SIGINT, errors that do not stop the batch, isolation.
+// and shards, resume after SIGKILL, SIGINT, errors that do not stop the batch, isolation, and
+// real faults: a full file system, SIGKILL during a file write, two runs in one folder.
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -16,6 +19,9 @@
 #include "app/merge_command.hpp"
 #include "app/run_command.hpp"
 #include "common/command_run.hpp"
+#include "common/files.hpp"
+#include "core/files.hpp"
+#include "harness/gate.hpp"
 #include "harness/records.hpp"
 #include "harness/run.hpp"
 #include "harness/scheduler.hpp"
@@ -212,6 +218,60 @@ TEST_F(Batch, ARunJsonOfTheWrongShapeIsAFileError) {
   expect_file_error("\"scenario_order\"");
   with([](json& c) { c = json::array(); });
   expect_file_error("JSON object");
+  // Every reader of run.json checks it: the summary, resume, merge and the gate.
+  const auto refused_by_every_reader = [&](const std::string& field) {
+    expect_file_error(field);
+    std::ostringstream out, err;
+    const std::vector<std::pair<std::string, std::function<void()>>> readers = {
+        {"resume",
+         [&] {
+           run(suite, dir_ / "a", 2, {"step", {}, "", 0, 1}, false, true);
+         }},
+        {"merge", [&] { merge_results({dir_ / "a"}, dir_ / "merged", out, err); }},
+        {"gate", [&] { read_gate_run(dir_ / "a"); }}};
+    for (const auto& [name, read] : readers) {
+      try {
+        read();
+        ADD_FAILURE() << name << " accepted a run.json with a bad " << field;
+      } catch (const core::FileError& e) {
+        EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << name << ": " << e.what();
+      }
+    }
+  };
+  with([](json& c) { c["suite"] = 5; });
+  refused_by_every_reader("\"suite\" must be a string, got 5");
+  with([](json& c) { c["suite_hash"] = json::array(); });
+  refused_by_every_reader("\"suite_hash\" must be a string");
+  with([](json& c) { c["seed"] = -3; });
+  refused_by_every_reader("\"seed\" must be a non-negative integer");
+  with([](json& c) { c["inputs"] = json::array({{{"file", 1}}}); });
+  refused_by_every_reader("\"inputs\" must be a list of {file, hash, bytes}");
+  with([](json& c) { c["selection"]["shard"] = 2; });
+  refused_by_every_reader("\"selection.shard\" must be a string");
+  // The context inside a summary.json or a baseline file, and a baseline's trials.
+  std::ofstream(dir_ / "a" / "run.json") << good.dump();
+  write_summaries(dir_ / "a");
+  json summary = json::parse(std::ifstream(dir_ / "a" / "summary.json"));
+  summary["context"]["revision"] = 12;
+  std::ofstream(dir_ / "bad_summary.json") << summary.dump();
+  try {
+    read_gate_run(dir_ / "bad_summary.json");
+    ADD_FAILURE() << "the gate accepted a summary.json with a bad context";
+  } catch (const core::FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("context: \"revision\" must be a string"),
+              std::string::npos)
+        << e.what();
+  }
+  json baseline = baseline_json(read_gate_run(dir_ / "a"));
+  baseline["trials"].push_back(1);
+  std::ofstream(dir_ / "bad_baseline.json") << baseline.dump();
+  try {
+    read_gate_run(dir_ / "bad_baseline.json");
+    ADD_FAILURE() << "the gate accepted a baseline with a trial that is not an object";
+  } catch (const core::FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("a trial must be an object"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST_F(Batch, RunAndMergeCommandsParseTheirOptions) {
@@ -519,6 +579,132 @@ TEST_F(Batch, SigintStopsCleanlyAndWritesTheSummary) {
   const json summary = json::parse(std::ifstream(dir_ / "int" / "summary.json"));
   EXPECT_EQ(summary["overall"]["trials"], records.size());
   EXPECT_TRUE(fs::exists(dir_ / "int" / "summary.md"));
+}
+
+// --- Faults, each real: another process, a SIGKILL, a file system that is full.
+
+TEST_F(Batch, ASecondRunIntoAFolderInUseIsRefusedAndTheLockDiesWithItsProcess) {
+  const fs::path suite = write_suite(slow_suite());
+  const pid_t child = start_child(suite, dir_ / "busy");
+  ASSERT_GT(child, 0);
+  ASSERT_TRUE(wait_for_lines(dir_ / "busy" / "trials.jsonl", 2, 20.0));
+  for (const bool resume : {false, true}) {
+    try {
+      run(suite, dir_ / "busy", 1, {}, false, resume);
+      ADD_FAILURE() << "a second run into a folder in use was not refused (resume " << resume
+                    << ")";
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("in use by another crawlbench process (crawlbench " +
+                                           std::string("run, pid ") + std::to_string(child)),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  std::ostringstream out, err;
+  EXPECT_THROW(merge_results({dir_ / "busy"}, dir_ / "busy", out, err), core::InputError);
+  // SIGKILL gives the process no chance to clean up; the kernel still drops its lock.
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const RunReport resumed = run(suite, dir_ / "busy", 2, {}, false, true);
+  EXPECT_GT(resumed.trials_skipped, 0u);
+  EXPECT_EQ(read_records(dir_ / "busy" / "trials.jsonl").size(), 30u);
+}
+
+TEST_F(Batch, SigkillDuringAnAtomicWriteLeavesTheOldFileOrTheNewOne) {
+  // Large contents make the write itself most of the child's time, so the kills land inside
+  // it: a writer that truncated the file in place would leave it torn in nearly every round.
+  const std::string old_content(24 << 20, 'o'), new_content((24 << 20) + 7, 'n');
+  const fs::path file = dir_ / "summary.json";
+  core::write_file_atomically(file, old_content);
+  size_t saw_new = 0;
+  for (int round = 0; round < 12; ++round) {
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      for (;;) core::write_file_atomically(file, new_content);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2 + 7 * round));
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status));
+    const std::string now = crawlbench::testing::read_text(file);
+    ASSERT_TRUE(now == old_content || now == new_content)
+        << "round " << round << ": a torn file of " << now.size() << " bytes";
+    saw_new += now == new_content;
+    core::write_file_atomically(file, old_content);
+  }
+  // The later rounds give the child time to finish a write: the test saw renames happen.
+  EXPECT_GT(saw_new, 0u);
+}
+
+/// A tmpfs of `size` mounted at `dir` for the test's life (needs root, as CI runs).
+class SmallFileSystem {
+ public:
+  SmallFileSystem(const fs::path& dir, const std::string& size) : dir_(dir) {
+    fs::create_directories(dir);
+    mounted_ = ::mount("tmpfs", dir.c_str(), "tmpfs", 0, ("size=" + size).c_str()) == 0;
+    if (!mounted_) reason_ = std::strerror(errno);
+  }
+  ~SmallFileSystem() {
+    if (mounted_) ::umount2(dir_.c_str(), MNT_DETACH);
+  }
+  bool mounted() const { return mounted_; }
+  const std::string& reason() const { return reason_; }
+
+  /// Fills the file system with `filler`, then frees `free_bytes` of it again.
+  void fill_leaving(const fs::path& filler, size_t free_bytes) {
+    {
+      std::ofstream out(filler, std::ios::binary);
+      const std::string block(4096, 'x');
+      while (out.write(block.data(), block.size())) {
+      }
+    }
+    fs::resize_file(filler, fs::file_size(filler) - free_bytes);
+  }
+
+ private:
+  fs::path dir_;
+  bool mounted_ = false;
+  std::string reason_;
+};
+
+TEST_F(Batch, AFullDiskStopsTheRunWithWholeRecordsAndResumeFinishesIt) {
+  SmallFileSystem disk(dir_ / "disk", "2m");
+  if (!disk.mounted()) {
+    GTEST_SKIP() << "cannot mount a tmpfs (" << disk.reason() << "); CI runs this as root";
+  }
+  std::string text = kSuite;
+  text.replace(text.find("trials: 6"), 9, "trials: 60");
+  text.replace(text.find("trials: 12"), 10, "trials: 120");
+  const fs::path suite = write_suite(text);
+  const fs::path out = dir_ / "disk" / "run";
+  disk.fill_leaving(dir_ / "disk" / "filler", 64 << 10);
+  std::string message;
+  try {
+    run(suite, out, 2);
+  } catch (const core::FileError& e) {
+    message = e.what();
+  }
+  ASSERT_FALSE(message.empty()) << "the run did not fill the disk; the test proves nothing";
+  EXPECT_NE(message.find("No space left on device"), std::string::npos) << message;
+  EXPECT_NE(message.find("run again with --resume"), std::string::npos) << message;
+  size_t dropped = 0;
+  const std::vector<json> kept = read_records(out / "trials.jsonl", &dropped);
+  EXPECT_EQ(dropped, 0u) << "a half-written record was left in trials.jsonl";
+  EXPECT_GT(kept.size(), 0u);
+  EXPECT_LT(kept.size(), 240u);
+  for (const fs::directory_entry& entry : fs::directory_iterator(out)) {
+    EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
+  }
+  // Space is back: the resume runs the rest, and the records are those of an undisturbed run.
+  fs::remove(dir_ / "disk" / "filler");
+  const RunReport resumed = run(suite, out, 2, {}, false, true);
+  EXPECT_EQ(resumed.trials_skipped, kept.size());
+  run(suite, dir_ / "whole", 2);
+  EXPECT_EQ(stable_lines(out), stable_lines(dir_ / "whole"));
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 #include <set>
 
 #include "core/rng.hpp"
@@ -274,6 +275,57 @@ TEST_F(SuiteFiles, SuiteTextResolvesIncludesAndTerrainsFromItsBaseDirectory) {
       "inline.yaml", dir_ / "suites");
   EXPECT_EQ(s.seed, 7u);
   EXPECT_EQ(s.scenarios.at(0).document["terrain"]["type"].as<std::string>(), "flat");
+}
+
+TEST_F(SuiteFiles, ABillionTrialsAreCountedAndStreamedAndARunOfThemIsRefusedWithAnEstimate) {
+  write("suites/defaults.yaml", kDefaults);
+  const SuiteSpec s = read_suite_string(
+      "name: huge\ninclude: defaults.yaml\nscenarios:\n"
+      "  - {name: flat, terrain: {type: flat}, trials: 1000000000}\n"
+      "  - {name: grid, terrain: {type: flat, yaw_deg: {grid: [0, 10, 20]}}, trials: 2}\n",
+      "huge.yaml", dir_ / "suites");
+  EXPECT_EQ(count_trials(s, {}), 1000000006u);
+  EXPECT_EQ(count_trials(s, {"grid", {}, "", 0, 1}), 6u);
+  EXPECT_EQ(count_trials(s, {"", {}, "", 3, 1000}), 1000001u);  // trials 3, 1003, ...
+  EXPECT_EQ(count_trials(s, {"", {}, "", 7, 1000}), 1000000u);
+  EXPECT_EQ(count_trials(s, {"", 1, "", 0, 1}), 4u);
+  // Listing streams: the first trials arrive without the other 10^9 being made first.
+  std::vector<std::string> first;
+  struct Enough {};
+  try {
+    for_each_trial(s, {}, [&](const TrialRef& ref) {
+      first.push_back(ref.id);
+      if (first.size() == 3) throw Enough{};
+    });
+  } catch (const Enough&) {
+  }
+  EXPECT_EQ(first, (std::vector<std::string>{"flat#0", "flat#1", "flat#2"}));
+  try {
+    expand_trials(s, {});
+    ADD_FAILURE() << "a billion trials were expanded for a run";
+  } catch (const core::InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("holds 1000000006 trials (flat 1000000000, grid 6)"), std::string::npos)
+        << message;
+    EXPECT_NE(message.find("at most 1000000"), std::string::npos) << message;
+    // kDefaults' time limit times the trials, at 5x real time per core: decades of compute.
+    EXPECT_NE(message.find(" years on this machine's"), std::string::npos) << message;
+  }
+  // Narrowed, the same suite runs.
+  EXPECT_EQ(expand_trials(s, {"", 1, "", 0, 1}).size(), 4u);
+  // Counts saturate instead of wrapping: 10^12 repetitions of a 10^8-point grid.
+  std::string axes;
+  for (int i = 0; i < 8; ++i) {
+    axes += "      p" + std::to_string(i) + ": {grid: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]}\n";
+  }
+  const SuiteSpec wide = read_suite_string(
+      "name: wide\ninclude: defaults.yaml\nscenarios:\n  - name: w\n    trials: 1000000000000\n"
+      "    terrain:\n      type: flat\n" +
+          axes,
+      "wide.yaml", dir_ / "suites");
+  EXPECT_EQ(wide.scenarios.at(0).grid_points, 100000000u);
+  EXPECT_EQ(count_trials(wide, {}), std::numeric_limits<uint64_t>::max());
+  EXPECT_THROW(expand_trials(wide, {}), core::InputError);
 }
 
 }  // namespace

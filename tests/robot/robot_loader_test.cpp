@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "core/error.hpp"
@@ -86,6 +87,40 @@ TEST(RobotLoader, UnreadableMeshIsNamed) {
   } catch (const core::FileError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.stl"), std::string::npos) << e.what();
   }
+}
+
+// A link's mesh gets the checks a mesh terrain's file gets: the inputs that hung, crashed or
+// exhausted memory in assimp (the mesh fuzz target's findings) are refused, naming link and file.
+TEST(RobotLoader, MeshesThatBreakAssimpAreRefusedAsForMeshTerrains) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "crawlbench_robot_loader_bad_meshes";
+  fs::create_directories(dir);
+  const fs::path regressions = fs::path(CRAWLBENCH_SOURCE_DIR) / "tests/fuzz/regressions/mesh";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"crash-assimp-ply-face-index-beyond-vertices", "ply"},
+      {"crash-assimp-ply-face-without-vertices", "ply"},
+      {"hang-ply-ascii-element-count-beyond-body", "ply"},
+      {"hang-ply-binary-element-without-properties", "ply"},
+      {"oom-assimp-collada-byte-a3-in-index-list", "dae"},
+      {"timeout-assimp-collada-real-number-in-index-list", "dae"}};
+  for (const auto& [name, extension] : cases) {
+    const fs::path mesh = dir / (name + "." + extension);
+    fs::copy_file(regressions / name, mesh, fs::copy_options::overwrite_existing);
+    const std::string urdf =
+        "<robot name=\"r\"><link name=\"a\"><collision><geometry><mesh "
+        "filename=\"" +
+        mesh.filename().string() + "\"/></geometry></collision></link></robot>";
+    try {
+      load_urdf_string(urdf, dir, "test.urdf");
+      ADD_FAILURE() << name << ": no exception";
+    } catch (const core::FileError& e) {
+      EXPECT_NE(std::string(e.what()).find("link 'a'"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("cannot read mesh '" + mesh.string() + "'"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  fs::remove_all(dir);
 }
 
 TEST(RobotLoader, UnsupportedJointIsReported) {

@@ -132,7 +132,8 @@ TEST_F(MeshFile, MissingEmptyAndCorruptFilesNameTheFile) {
                                          "element face 12\nproperty list uchar int vertex_indices\n"
                                          "end_header\n\x01\x02\x03"))
           .string();
-  EXPECT_NE(message(spec).find("truncated.ply' is truncated"), std::string::npos) << message(spec);
+  EXPECT_NE(message(spec).find("truncated.ply': it is truncated"), std::string::npos)
+      << message(spec);
   spec.file = write("noise.obj", "this is not a mesh at all\n").string();
   EXPECT_NE(message(spec).find("noise.obj"), std::string::npos) << message(spec);
   // A reader names the missing file at its key.
@@ -143,6 +144,46 @@ TEST_F(MeshFile, MissingEmptyAndCorruptFilesNameTheFile) {
     EXPECT_NE(std::string(e.what()).find("nowhere.dae"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("file"), std::string::npos);
   }
+}
+
+// Files claiming 10^7 triangles (sparse: they take no disk) are refused from their headers,
+// before assimp allocates anything for them; a file past the size limit from its size.
+TEST_F(MeshFile, TenMillionTriangleFilesAreRefusedBeforeTheyAreRead) {
+  core::Rng rng(1);
+  const auto refusal = [&](const fs::path& file) -> std::string {
+    MeshSpec spec;
+    spec.file = file.string();
+    try {
+      generate_mesh(spec, rng);
+    } catch (const core::FileError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  constexpr uint64_t kTriangles = 10'000'000;
+  const fs::path stl = dir_ / "huge.stl";
+  {
+    std::string header(80, ' ');
+    for (int b = 0; b < 4; ++b) header.push_back(static_cast<char>((kTriangles >> (8 * b)) & 255));
+    std::ofstream(stl, std::ios::binary) << header;
+  }
+  fs::resize_file(stl, 84 + 50 * kTriangles);
+  EXPECT_NE(refusal(stl).find("declares 10000000 triangles; at most 8388608 are read"),
+            std::string::npos)
+      << refusal(stl);
+  const fs::path ply = write("huge.ply",
+                             "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"
+                             "property float x\nproperty float y\nproperty float z\n"
+                             "element face 10000000\nproperty list uchar int vertex_indices\n"
+                             "end_header\n");
+  fs::resize_file(ply, fs::file_size(ply) + 13 * kTriangles + 36);
+  EXPECT_NE(refusal(ply).find("declares 10000000 faces; at most 8388608"), std::string::npos)
+      << refusal(ply);
+  const fs::path obj = write("huge.obj", "v 0 0 0\n");
+  fs::resize_file(obj, uint64_t{3} << 30);
+  EXPECT_NE(refusal(obj).find("bytes; files of at most 2147483648 bytes are read"),
+            std::string::npos)
+      << refusal(obj);
 }
 
 // Writes a 16-bit greyscale PNG (libpng's simplified interface, linear samples).
