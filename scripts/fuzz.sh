@@ -5,7 +5,9 @@
 #
 # TARGET: config, robot, mesh, heightmap, results, external_reply, or all (the default: each in
 # turn). SECONDS: the most time per target (default 1800). A campaign also stops after
-# FUZZ_RUNS executions (default 1000000). Configures build-fuzz/ (FUZZ_BUILD_DIR) with clang-14
+# FUZZ_RUNS executions (default 1000000). FUZZ_TIMEOUT (default 5) is the seconds one input may
+# take before it counts as a hang: libFuzzer measures wall-clock time, so on a busy machine a
+# niced campaign needs more (one seed of the robot target takes 1-2 s under ASan). Configures build-fuzz/ (FUZZ_BUILD_DIR) with clang-14
 # and CRAWLBENCH_FUZZ=ON, builds the targets, writes each target's seed corpus (from the
 # repository's files) and runs one fuzzing process at a time, niced. Needs clang-14 and
 # libclang-rt-14-dev (scripts/install-deps.sh --fuzz).
@@ -20,6 +22,7 @@ cd "$(dirname "$0")/.."
 target=${1:-all}
 seconds=${2:-1800}
 runs=${FUZZ_RUNS:-1000000}
+timeout=${FUZZ_TIMEOUT:-5}
 build=${FUZZ_BUILD_DIR:-build-fuzz}
 all_targets=(config robot mesh heightmap results external_reply)
 
@@ -57,7 +60,7 @@ for t in "${selected[@]}"; do
   echo "fuzz: $t for at most $seconds s or $runs runs (log: $out/$t.log)" >&2
   set +e
   nice -n 15 "$build/tests/fuzz/crawlbench_fuzz_$t" -runs="$runs" -max_total_time="$seconds" \
-    -rss_limit_mb=2048 -timeout=5 -print_final_stats=1 -artifact_prefix="$out/artifacts/$t/" \
+    -rss_limit_mb=2048 -timeout="$timeout" -print_final_stats=1 -artifact_prefix="$out/artifacts/$t/" \
     "${corpora[@]}" >"$out/$t.log" 2>&1
   rc=$?
   set -e
