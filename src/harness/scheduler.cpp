@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "core/rng.hpp"
+#include "core/tsan.hpp"
 #include "harness/records.hpp"
 
 namespace crawlbench::harness {
@@ -293,12 +294,15 @@ void run_trials(const SuiteSpec& suite, const std::vector<TrialRef>& trials,
   }
   const int jobs = options.jobs > 0 ? options.jobs : default_jobs();
   tbb::task_arena arena(jobs);
+  // Tells ThreadSanitizer what libtbb (not instrumented) synchronises: src/core/tsan.hpp.
+  const core::ParallelHandOff hand_off;
   arena.execute([&] {
     // Grain 1 with the simple partitioner: every trial is its own task, so long and short
     // trials balance across workers by work stealing.
     tbb::parallel_for(
         tbb::blocked_range<size_t>(0, trials.size(), 1),
         [&](const tbb::blocked_range<size_t>& range) {
+          const auto task = hand_off.task();
           for (size_t i = range.begin(); i != range.end(); ++i) {
             if (options.cancel && options.cancel->load()) return;
             std::optional<FinishedTrial> done = run_one_trial(suite, trials[i], runner, options);

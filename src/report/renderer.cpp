@@ -8,6 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/tsan.hpp"
+
 namespace crawlbench::report {
 namespace {
 
@@ -168,7 +170,10 @@ RgbImage SceneRenderer::render(const Camera& camera, std::span<const core::Pose>
   constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
   RgbImage image(width, height, kSkyColour);
+  // Tells ThreadSanitizer what libtbb (not instrumented) synchronises: src/core/tsan.hpp.
+  const core::ParallelHandOff hand_off;
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+    const auto task = hand_off.task();
     sensors::ScopedFlushDenormals flush;
     RTCIntersectContext context;
     for (int py = rows.begin(); py != rows.end(); ++py) {
