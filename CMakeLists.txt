@@ -6,6 +6,8 @@ option(CRAWLBENCH_WERROR "Treat compiler warnings as errors (CI turns this on)" 
 set(CRAWLBENCH_SANITIZE "" CACHE STRING "Sanitizer build: '' (none), 'address' (ASan+UBSan) or 'thread' (TSan)")
 set_property(CACHE CRAWLBENCH_SANITIZE PROPERTY STRINGS "" address thread)
 option(CRAWLBENCH_BUILD_TESTS "Build the unit, integration and slow tests" ON)
+# Multiplies every test's TIMEOUT property (scripts/sanitize.sh: TSan runs physics 4-10x slower).
+set(CRAWLBENCH_TEST_TIMEOUT_FACTOR 1 CACHE STRING "Factor on every test's timeout (an integer)")
 option(CRAWLBENCH_BUILD_BENCHMARKS "Build the Google Benchmark programs under tests/bench" ON)
 option(CRAWLBENCH_WITH_MPI "Build the MPI run mode when MPI is found" ON)
 # libFuzzer targets under tests/fuzz (scripts/fuzz.sh). Needs clang; implies ASan + UBSan.

@@ -25,6 +25,8 @@ function(crawlbench_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 600)
   endif()
+  # Sanitized builds run slower; a test's TIMEOUT property wins over `ctest --timeout`.
+  math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * ${CRAWLBENCH_TEST_TIMEOUT_FACTOR}")
   gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
                        DISCOVERY_TIMEOUT 60)
 endfunction()

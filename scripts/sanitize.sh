@@ -11,8 +11,10 @@
 # Extra arguments go to ctest (e.g. -R MpiRun to rerun a few tests).
 #
 # Environment: SANITIZE_BUILD_DIR (default build-asan or build-tsan), SANITIZE_JOBS (build and
-# ctest parallelism, default 2), SANITIZE_TIMEOUT (per test, seconds, default 3600: sanitized
-# physics runs are 2-3x (ASan) to 5-15x (TSan) slower than Release).
+# ctest parallelism, default 2), SANITIZE_TIMEOUT (ctest --timeout, seconds, default 3600; it
+# only applies to tests without a TIMEOUT property of their own, which every gtest has: the
+# thread build multiplies those by 6 instead, CRAWLBENCH_TEST_TIMEOUT_FACTOR). Measured
+# slowdowns on 2 shared cores: ASan about 2-3x, TSan about 4x on physics tests.
 #
 # Any report fails the run, also one in a child process whose exit status a test does not look
 # at (the crawlbench CLI, MPI ranks, external controllers and benchmark programs are instrumented
@@ -51,10 +53,15 @@ supp=$root/tests/sanitizers
 
 bash scripts/install-deps.sh --fuzz
 
-extra=()
+# Each test's own TIMEOUT property (600 s unless it says otherwise) wins over ctest --timeout,
+# so the thread build multiplies them: the longest default test (PaperExperimentsLidar.
+# StairsDrivingPitchNear45DegInMostPerturbedTrials, about 175 s in Release) passed 600 s under
+# TSan. ASan's slowdown fits in them.
+extra=(-DCRAWLBENCH_TEST_TIMEOUT_FACTOR=1)
 if [[ $kind == thread ]]; then
   # oneTBB's headers are compiled uninstrumented, like the library itself (see above).
-  extra+=("-DCMAKE_CXX_FLAGS=-fsanitize-ignorelist=$supp/tsan-ignore.txt")
+  extra=("-DCMAKE_CXX_FLAGS=-fsanitize-ignorelist=$supp/tsan-ignore.txt"
+    -DCRAWLBENCH_TEST_TIMEOUT_FACTOR=6)
 fi
 flags="-O2 -gline-tables-only -DNDEBUG"
 generator=()
