@@ -14,7 +14,7 @@
 # ctest parallelism, default 2), SANITIZE_TIMEOUT (ctest --timeout, seconds, default 3600; it
 # only applies to tests without a TIMEOUT property of their own, which every gtest has: the
 # thread build multiplies those by 6 instead, CRAWLBENCH_TEST_TIMEOUT_FACTOR). Measured
-# slowdowns on 2 shared cores: ASan about 2-3x, TSan about 4x on physics tests.
+# slowdowns on 2 shared cores: ASan about 7-9x, TSan about 4x on physics tests.
 #
 # Any report fails the run, also one in a child process whose exit status a test does not look
 # at (the crawlbench CLI, MPI ranks, external controllers and benchmark programs are instrumented
@@ -54,14 +54,14 @@ supp=$root/tests/sanitizers
 bash scripts/install-deps.sh --fuzz
 
 # Each test's own TIMEOUT property (600 s unless it says otherwise) wins over ctest --timeout,
-# so the thread build multiplies them: the longest default test (PaperExperimentsLidar.
-# StairsDrivingPitchNear45DegInMostPerturbedTrials, about 175 s in Release) passed 600 s under
-# TSan. ASan's slowdown fits in them.
-extra=(-DCRAWLBENCH_TEST_TIMEOUT_FACTOR=1)
+# so both builds multiply them by 6: the longest default tests (PaperExperimentsLidar.
+# StairsDrivingPitchNear45DegInMostPerturbedTrials, about 175 s in Release, and PaperExperiments.
+# ObliqueStepRightFrontFirstInMostPerturbedTrials, 86 s) passed 600 s under TSan (the first)
+# and ASan (both); physics tests ran about 4x (TSan) and 7-9x (ASan) slower than Release here.
+extra=(-DCRAWLBENCH_TEST_TIMEOUT_FACTOR=6)
 if [[ $kind == thread ]]; then
   # oneTBB's headers are compiled uninstrumented, like the library itself (see above).
-  extra=("-DCMAKE_CXX_FLAGS=-fsanitize-ignorelist=$supp/tsan-ignore.txt"
-    -DCRAWLBENCH_TEST_TIMEOUT_FACTOR=6)
+  extra+=("-DCMAKE_CXX_FLAGS=-fsanitize-ignorelist=$supp/tsan-ignore.txt")
 fi
 flags="-O2 -gline-tables-only -DNDEBUG"
 generator=()
@@ -77,10 +77,14 @@ rm -rf "$reports"
 mkdir -p "$reports"
 # Set before the build too: gtest_discover_tests runs every test program when it is built.
 common="halt_on_error=1:print_suppressions=0"
+# One log_path for ASan, LSan and UBSan: they share one runtime, whose last options win.
 if [[ $kind == address ]]; then
   export ASAN_OPTIONS="$common:abort_on_error=0:detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1:log_path=$reports/asan"
-  export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0:log_path=$reports/lsan"
-  export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$reports/ubsan"
+  export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0:log_path=$reports/asan"
+  export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$reports/asan"
+  # MPI ranks keep Open MPI's components loaded, so LSan can name the module of their leaks
+  # (tests/sanitizers/lsan.supp).
+  export OMPI_MCA_mca_base_component_disable_dlclose=1
 else
   export TSAN_OPTIONS="$common:second_deadlock_stack=1:history_size=4:suppressions=$supp/tsan.supp:log_path=$reports/tsan"
 fi
