@@ -100,8 +100,25 @@ fi
 
 start=$(date +%s)
 set +e
-nice -n 10 ctest --test-dir "$build" -LE slow --output-on-failure -j"$jobs" --timeout "$timeout" "$@"
-status=$?
+if [[ $kind == address && $# -eq 0 ]]; then
+  # The tests whose processes run Open MPI get the slow unwinder, which names Open MPI's leaks
+  # (its libraries have no frame pointers; tests/sanitizers/lsan.supp); the rest keep the fast
+  # one. Together the two passes are the selection of scripts/test.sh.
+  mpi_tests='^(MpiRun\.|LocalSlurm\.SrunMpi|RunDeterminism\.TwoMpiRanks)'
+  nice -n 10 ctest --test-dir "$build" -LE slow -E "$mpi_tests" --output-on-failure -j"$jobs" \
+    --timeout "$timeout"
+  status=$?
+  ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0" nice -n 10 ctest --test-dir "$build" \
+    -LE slow -R "$mpi_tests" --output-on-failure -j"$jobs" --timeout "$timeout"
+  mpi_status=$?
+  [[ $status -ne 0 ]] || status=$mpi_status
+else
+  # With ctest arguments (e.g. -R MpiRun) one pass; SANITIZE_SLOW_UNWIND=1 for MPI tests.
+  [[ ${SANITIZE_SLOW_UNWIND:-0} == 1 && $kind == address ]] &&
+    export ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0"
+  nice -n 10 ctest --test-dir "$build" -LE slow --output-on-failure -j"$jobs" --timeout "$timeout" "$@"
+  status=$?
+fi
 set -e
 echo "sanitize: tests took $(($(date +%s) - start)) s (ctest exit $status)" >&2
 if compgen -G "$reports/*" >/dev/null; then
