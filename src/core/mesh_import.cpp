@@ -82,6 +82,12 @@ std::string check_ply(const std::string& file) {
       if (p.size == 0) return "has an unknown PLY property type";
       elements.back().properties.push_back(p);
     } else if (word == "end_header") {
+      // Nothing else on the line: assimp 5.2 loops forever on "end_header" followed by a
+      // vertical tab at the end of the file (a 32-byte input of the mesh fuzz target).
+      if (line.find_last_not_of(" \t") + 1 != std::string("end_header").size() ||
+          line.find("end_header") != 0) {
+        return "has characters after its PLY end_header";
+      }
       ended = true;
       break;
     }
