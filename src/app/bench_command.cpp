@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -19,6 +20,7 @@
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "core/version.hpp"
+#include "harness/compute.hpp"
 
 extern char** environ;
 
@@ -32,7 +34,8 @@ struct BenchOptions {
   int repetitions = 0;                // 0 = the program's own default
   bool list = false;
   std::string manifest;
-  std::string output;  // combined JSON
+  std::string output;   // combined JSON
+  std::string compare;  // a baseline written by --out
 };
 
 // Runs one program with stdout/stderr inherited, so its console table and progress show live.
@@ -113,6 +116,80 @@ void print_table(const nlohmann::json& combined, std::ostream& out) {
   }
 }
 
+/// The time a comparison uses of one run: its CPU time in ns (aggregates: the median).
+std::map<std::string, double> cpu_times_ns(const nlohmann::json& combined) {
+  static const std::map<std::string, double> kToNs = {
+      {"ns", 1.0}, {"us", 1e3}, {"ms", 1e6}, {"s", 1e9}};
+  std::map<std::string, double> times;
+  if (!combined.contains("programs") || !combined["programs"].is_array()) return times;
+  for (const nlohmann::json& program : combined["programs"]) {
+    if (!program.is_object() || !program.contains("benchmarks")) continue;
+    for (const nlohmann::json& run : program["benchmarks"]) {
+      if (!run.is_object() || run.value("error_occurred", false)) continue;
+      const bool aggregate = run.value("run_type", "iteration") == "aggregate";
+      if (aggregate && run.value("aggregate_name", "") != "median") continue;
+      const auto unit = kToNs.find(run.value("time_unit", "ns"));
+      const nlohmann::json cpu = run.value("cpu_time", nlohmann::json());
+      if (unit == kToNs.end() || !cpu.is_number() || !(cpu.get<double>() > 0)) continue;
+      std::string name = run.value("run_name", run.value("name", ""));
+      times[program.value("name", "?") + " " + name] = cpu.get<double>() * unit->second;
+    }
+  }
+  return times;
+}
+
+/// --compare: every benchmark of both runs, its CPU time now and in the baseline, the raw
+/// ratio and the ratio normalised by each run's calibration (harness/compute.hpp). Information
+/// only: machines differ, so nothing here fails.
+void print_comparison(const nlohmann::json& now, const nlohmann::json& baseline,
+                      const std::string& baseline_file, std::ostream& out) {
+  const auto calibration = [](const nlohmann::json& j) {
+    const nlohmann::json c = j.value("calibration", nlohmann::json());
+    return c.is_object() && c.value("cpu_us", 0.0) > 0 ? c.value("cpu_us", 0.0) : 0.0;
+  };
+  const double cal_now = calibration(now), cal_base = calibration(baseline);
+  const std::map<std::string, double> a = cpu_times_ns(now), b = cpu_times_ns(baseline);
+  out << "\ncompared with " << baseline_file << " (revision " << baseline.value("revision", "?")
+      << ", host " << baseline.value("host", "?") << "): CPU time per iteration, ratio now / "
+      << "baseline";
+  if (cal_now > 0 && cal_base > 0) {
+    out << "; normalised by the calibration (now " << format_number(cal_now) << " us, baseline "
+        << format_number(cal_base) << " us)";
+  }
+  out << "\n"
+      << std::left << std::setw(60) << "benchmark" << std::right << std::setw(12) << "baseline"
+      << std::setw(12) << "now" << std::setw(9) << "ratio" << std::setw(12) << "normalised"
+      << "\n";
+  double log_sum = 0.0, log_sum_norm = 0.0;
+  size_t n = 0;
+  for (const auto& [name, t] : a) {
+    const auto it = b.find(name);
+    if (it == b.end()) continue;
+    const double ratio = t / it->second;
+    const double normalised = cal_now > 0 && cal_base > 0 ? ratio * cal_base / cal_now : ratio;
+    log_sum += std::log(ratio);
+    log_sum_norm += std::log(normalised);
+    ++n;
+    out << std::left << std::setw(60) << name << std::right << std::setw(9)
+        << format_number(it->second) << " ns" << std::setw(9) << format_number(t) << " ns"
+        << std::setw(9) << format_number(ratio) << std::setw(12) << format_number(normalised)
+        << "\n";
+  }
+  if (n == 0) {
+    out << "(no benchmark in both runs)\n";
+    return;
+  }
+  out << std::left << std::setw(60) << "geometric mean" << std::right << std::setw(12) << ""
+      << std::setw(12) << "" << std::setw(9) << format_number(std::exp(log_sum / double(n)))
+      << std::setw(12) << format_number(std::exp(log_sum_norm / double(n))) << "\n";
+  size_t only_now = 0, only_base = 0;
+  for (const auto& [name, t] : a) only_now += b.count(name) ? 0 : 1;
+  for (const auto& [name, t] : b) only_base += a.count(name) ? 0 : 1;
+  if (only_now || only_base) {
+    out << "(" << only_now << " benchmark(s) only now, " << only_base << " only in the baseline)\n";
+  }
+}
+
 void run_bench(const BenchOptions& options, CommandResult& result) {
   const std::filesystem::path manifest = options.manifest.empty()
                                              ? default_benchmark_manifest()
@@ -163,6 +240,28 @@ void run_bench(const BenchOptions& options, CommandResult& result) {
   gethostname(host, sizeof(host) - 1);
   combined["host"] = host;
 
+  nlohmann::json baseline;
+  if (!options.compare.empty()) {
+    std::ifstream in(options.compare);
+    if (!in) throw core::FileError(options.compare + ": cannot read the benchmark baseline");
+    try {
+      baseline = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+      throw core::FileError(options.compare +
+                            ": not a benchmark baseline (crawlbench bench "
+                            "--out writes one): " +
+                            e.what());
+    }
+    if (!baseline.is_object() || !baseline.contains("programs")) {
+      throw core::FileError(options.compare +
+                            ": not a benchmark baseline (no \"programs\"; "
+                            "crawlbench bench --out writes one)");
+    }
+  }
+  // The machine's speed around the programs, so that a comparison across machines can be
+  // normalised (src/harness/README.md, "Controller compute").
+  const harness::Calibration before = harness::measure_calibration(101);
+
   const std::filesystem::path scratch =
       std::filesystem::temp_directory_path() / ("crawlbench-bench-" + std::to_string(getpid()));
   std::filesystem::create_directories(scratch);
@@ -199,8 +298,14 @@ void run_bench(const BenchOptions& options, CommandResult& result) {
     combined["programs"].push_back(entry);
   }
   std::filesystem::remove_all(scratch);
+  const harness::Calibration after = harness::measure_calibration(101);
+  combined["calibration"] = {{"cpu_us", 0.5 * (before.cpu_us + after.cpu_us)},
+                             {"before_cpu_us", before.cpu_us},
+                             {"after_cpu_us", after.cpu_us},
+                             {"reference_us", harness::kReferenceCalibrationUs}};
 
   print_table(combined, std::cout);
+  if (!options.compare.empty()) print_comparison(combined, baseline, options.compare, std::cout);
   if (!options.output.empty()) {
     std::ofstream out(options.output);
     if (!out) throw core::FileError(options.output + ": cannot write the benchmark results");
@@ -266,6 +371,9 @@ void add_bench_command(CLI::App& app, CommandResult& result) {
   command->add_flag("--list", options->list, "List the programs and their benchmarks, run none");
   command->add_option("--out", options->output,
                       "Also write every result, with the machine context, to this JSON file");
+  command->add_option("--compare", options->compare,
+                      "Also compare with a baseline written by --out: CPU time ratios, raw and "
+                      "normalised by the calibration both runs measured (information only)");
   command->add_option("--manifest", options->manifest,
                       "The benchmark manifest (default: the one of the build tree of this "
                       "binary)");

@@ -1,5 +1,5 @@
 crawlbench_library(harness
-  SOURCES aggregate.cpp catalog.cpp distributions.cpp gate.cpp history.cpp junit.cpp metrics.cpp
+  SOURCES aggregate.cpp catalog.cpp compute.cpp distributions.cpp gate.cpp history.cpp junit.cpp metrics.cpp
           inputs.cpp progress.cpp records.cpp run.cpp scheduler.cpp significance.cpp statistics.cpp
           suite.cpp trial.cpp
   DEPS crawlbench::core TBB::tbb nlohmann_json::nlohmann_json SQLite::SQLite3)

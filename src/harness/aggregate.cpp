@@ -9,6 +9,7 @@
 
 #include "core/frames.hpp"
 #include "core/robot_part.hpp"
+#include "harness/compute.hpp"
 #include "harness/statistics.hpp"
 
 namespace crawlbench::harness {
@@ -40,6 +41,49 @@ std::vector<double> metric_values(const std::vector<const json*>& records, const
 }
 
 bool is_success(const json& r) { return r.value("outcome", "") == "success"; }
+
+/// The controller's compute over a group (src/harness/README.md, "Controller compute"): per-
+/// trial tick percentiles summarised over the trials, raw and normalised to the reference
+/// machine, and the real-time factor per CPU second on the reference machine (each trial's
+/// CPU time normalised by its calibration).
+json compute_stats(const std::vector<const json*>& group) {
+  std::vector<double> p50, p99, max, norm_p50, norm_p99, wall_p99, calibration;
+  double sim_time = 0.0, normalised_cpu = 0.0;
+  for (const json* r : group) {
+    const std::optional<TrialCompute> c = trial_compute(*r);
+    if (!c) continue;
+    p50.push_back(c->tick_cpu_p50_us);
+    p99.push_back(c->tick_cpu_p99_us);
+    max.push_back(c->tick_cpu_max_us);
+    norm_p50.push_back(c->normalised(c->tick_cpu_p50_us));
+    norm_p99.push_back(c->normalised(c->tick_cpu_p99_us));
+    wall_p99.push_back(c->tick_wall_p99_us);
+    calibration.push_back(c->calibration_cpu_us);
+    const json& m = r->contains("metrics") ? (*r)["metrics"] : json::object();
+    if (m.contains("sim_time_s") && m["sim_time_s"].is_number() && c->trial_cpu_s > 0.0) {
+      sim_time += m["sim_time_s"].get<double>();
+      normalised_cpu += c->trial_cpu_s * kReferenceCalibrationUs / c->calibration_cpu_us;
+    }
+  }
+  const auto spread = [](const std::vector<double>& per_trial_p50,
+                         const std::vector<double>& per_trial_p99) {
+    return json{{"p50", number(percentile(per_trial_p50, 50))},
+                {"p99", number(percentile(per_trial_p99, 50))},
+                {"p99_max", number(percentile(per_trial_p99, 100))}};
+  };
+  json c = {{"trials", p50.size()},
+            {"sim_time_s", sim_time},
+            {"tick_cpu_us", spread(p50, p99)},
+            {"tick_cpu_norm_us", spread(norm_p50, norm_p99)},
+            {"tick_cpu_max_us", number(percentile(max, 100))},
+            {"tick_wall_p99_max_us", number(percentile(wall_p99, 100))},
+            {"calibration_cpu_us", number(percentile(calibration, 50))},
+            {"real_time_factor_norm",
+             normalised_cpu > 0 ? json(sim_time / normalised_cpu) : json(nullptr)}};
+  c["tick_cpu_us"]["max"] = c["tick_cpu_max_us"];
+  c.erase("tick_cpu_max_us");
+  return c;
+}
 
 /// The statistics of one group of trials.
 json group_stats(const std::vector<const json*>& group, const StatisticsConfig& stats) {
@@ -130,6 +174,7 @@ json group_stats(const std::vector<const json*>& group, const StatisticsConfig& 
   g["sim_time_s"] = sim_time;
   g["wall_time_s"] = wall_time;
   g["real_time_factor"] = wall_time > 0 ? json(sim_time / wall_time) : json(nullptr);
+  g["compute"] = compute_stats(group);
   return g;
 }
 
@@ -252,6 +297,25 @@ std::string summary_markdown(const json& summary) {
   };
   for (const json& g : summary["scenarios"]) row(g["scenario"].get<std::string>(), g);
   row("**all**", summary["overall"]);
+  if (summary["overall"].contains("compute") &&
+      summary["overall"]["compute"].value("trials", 0) > 0) {
+    out << "\n## Controller compute\n\nCPU time per control tick (µs), the median over trials "
+           "of each trial's p50 and p99, the largest p99; normalised: on the reference machine "
+           "(tick × reference / calibration).\n\n";
+    out << "| scenario | p50 | p99 | max p99 | p50 normalised | p99 normalised | real-time factor "
+           "| normalised |\n";
+    out << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    auto compute_row = [&](const std::string& name, const json& g) {
+      const json& c = g["compute"];
+      out << "| " << name << " | " << fixed(c["tick_cpu_us"]["p50"], 0) << " | "
+          << fixed(c["tick_cpu_us"]["p99"], 0) << " | " << fixed(c["tick_cpu_us"]["p99_max"], 0)
+          << " | " << fixed(c["tick_cpu_norm_us"]["p50"], 0) << " | "
+          << fixed(c["tick_cpu_norm_us"]["p99"], 0) << " | " << fixed(g["real_time_factor"], 1)
+          << " | " << fixed(c["real_time_factor_norm"], 1) << " |\n";
+    };
+    for (const json& g : summary["scenarios"]) compute_row(g["scenario"].get<std::string>(), g);
+    compute_row("**all**", summary["overall"]);
+  }
   bool any_bins = false;
   for (const json& g : summary["scenarios"]) {
     for (const json& p : g["parameters"]) {

@@ -12,6 +12,7 @@
 #include "core/files.hpp"
 #include "core/frames.hpp"
 #include "harness/aggregate.hpp"
+#include "harness/compute.hpp"
 #include "harness/history.hpp"
 #include "harness/inputs.hpp"
 #include "harness/junit.hpp"
@@ -74,6 +75,18 @@ GateScenario scenario_from_summary(const json& s, const std::string& where) {
     }
     g.collision_rate = optional_number(s.value("collision_rate", json()));
     g.wall_time_s = s.value("wall_time_s", 0.0);
+    g.sim_time_s = s.value("sim_time_s", 0.0);
+    if (s.contains("compute") && s["compute"].is_object()) {
+      const json& c = s["compute"];
+      if (c.contains("tick_cpu_us") && c["tick_cpu_us"].is_object()) {
+        g.tick_cpu_p99_max_us = optional_number(c["tick_cpu_us"].value("p99_max", json()));
+      }
+      if (c.contains("tick_cpu_norm_us") && c["tick_cpu_norm_us"].is_object()) {
+        g.tick_cpu_p50_norm_us = optional_number(c["tick_cpu_norm_us"].value("p50", json()));
+      }
+      g.real_time_factor_norm = optional_number(c.value("real_time_factor_norm", json()));
+      g.compute_sim_time_s = c.value("sim_time_s", 0.0);
+    }
   } catch (const json::exception& e) {
     throw core::InputError(where + ": a scenario lacks a field the gate needs: " + e.what());
   }
@@ -94,7 +107,13 @@ json scenario_json(const GateScenario& g) {
             {"method", "wilson"}}},
           {"tilt", {{"max_tilt_rad", {{"p95", number_or_null(g.p95_max_tilt_rad)}}}}},
           {"collision_rate", number_or_null(g.collision_rate)},
-          {"wall_time_s", g.wall_time_s}};
+          {"wall_time_s", g.wall_time_s},
+          {"sim_time_s", g.sim_time_s},
+          {"compute",
+           {{"tick_cpu_us", {{"p99_max", number_or_null(g.tick_cpu_p99_max_us)}}},
+            {"tick_cpu_norm_us", {{"p50", number_or_null(g.tick_cpu_p50_norm_us)}}},
+            {"real_time_factor_norm", number_or_null(g.real_time_factor_norm)},
+            {"sim_time_s", g.compute_sim_time_s}}}};
 }
 
 GateTrial trial_from_json(const json& r, const std::string& where) {
@@ -105,6 +124,11 @@ GateTrial trial_from_json(const json& r, const std::string& where) {
     t.parameters = r.value("parameters", json::object());
     t.outcome = r.value("outcome", "");
     t.success = t.outcome == "success";
+    if (const std::optional<TrialCompute> c = trial_compute(r)) {
+      t.tick_cpu_p50_norm_us = c->normalised(c->tick_cpu_p50_us);  // a record
+    } else if (r.contains("tick_cpu_p50_norm_us")) {
+      t.tick_cpu_p50_norm_us = optional_number(r["tick_cpu_p50_norm_us"]);  // a baseline file
+    }
   } catch (const json::exception& e) {
     throw core::InputError(where + ": a trial lacks a field the gate needs: " + e.what());
   }
@@ -210,6 +234,84 @@ GateCheck success_regression(const GateRun& candidate, const GateScenario& c,
   return check;
 }
 
+/// max_tick_slowdown: are the candidate's normalised per-trial tick p50s more than `factor`
+/// times the baseline's? Paired trials: the exact sign test on the per-trial ratios (a
+/// trial's tick cost depends on its terrain and path, which pairing cancels); unpaired: Mann-
+/// Whitney's U. Both one-sided at `alpha` (significance.hpp says why these tests).
+GateCheck tick_slowdown(const GateRun& candidate, const GateScenario& c, const GateRun& baseline,
+                        const GateScenario& b, double factor, double alpha) {
+  GateCheck check{c.name, "max_tick_slowdown", true, "", json::object()};
+  check.numbers = {{"limit", factor}, {"alpha", alpha}};
+  std::vector<double> x, y;  // candidate, baseline: normalised per-trial p50s, µs
+  const auto reason = unpaired_reason(candidate, c, baseline, b);
+  if (!reason) {
+    std::map<std::string, std::optional<double>> base;
+    for (const GateTrial& t : b.trial_list) base[t.trial_id] = t.tick_cpu_p50_norm_us;
+    for (const GateTrial& t : c.trial_list) {
+      const std::optional<double>& before = base[t.trial_id];
+      if (t.tick_cpu_p50_norm_us && before) {
+        x.push_back(*t.tick_cpu_p50_norm_us);
+        y.push_back(*before);
+      }
+    }
+  } else {
+    for (const GateTrial& t : c.trial_list) {
+      if (t.tick_cpu_p50_norm_us) x.push_back(*t.tick_cpu_p50_norm_us);
+    }
+    for (const GateTrial& t : b.trial_list) {
+      if (t.tick_cpu_p50_norm_us) y.push_back(*t.tick_cpu_p50_norm_us);
+    }
+  }
+  if (x.empty() || y.empty()) {
+    const auto timed = [](const GateScenario& s) {
+      return std::any_of(s.trial_list.begin(), s.trial_list.end(),
+                         [](const GateTrial& t) { return t.tick_cpu_p50_norm_us.has_value(); });
+    };
+    const bool in_run = timed(c), in_baseline = timed(b);
+    check.passed = false;
+    check.detail = std::string("cannot compare tick times: no per-trial tick times in ") +
+                   (!in_run && !in_baseline ? "this run or the baseline"
+                    : !in_run               ? "this run"
+                    : !in_baseline          ? "the baseline"
+                                            : "the same trials of this run and the baseline") +
+                   (baseline.has_trials ? ""
+                                        : " (a summary.json baseline has none: give its "
+                                          "results folder or a baseline file)");
+    return check;
+  }
+  const double median_x = *percentile(x, 50), median_y = *percentile(y, 50);
+  const SlowdownTest t =
+      reason ? mann_whitney_slowdown(x, y, factor) : sign_test_slowdown(x, y, factor);
+  std::string test;
+  if (!reason) {
+    test = "paired on " + std::to_string(x.size()) +
+           " trials: " + std::to_string(static_cast<size_t>(t.statistic)) + " of " +
+           std::to_string(t.n) + " slower than " + fixed(factor, 2) +
+           "x; sign test one-sided p = " + p_text(t.p_value);
+    check.numbers["test"] = "sign_exact";
+  } else {
+    test = "unpaired (" + *reason + "): Mann-Whitney U = " + fixed(t.statistic, 1) + " of " +
+           std::to_string(x.size() * y.size()) + (t.exact ? ", exact" : ", normal approx.") +
+           " one-sided p = " + p_text(t.p_value);
+    check.numbers["test"] = t.exact ? "mann_whitney_exact" : "mann_whitney_normal";
+    check.numbers["unpaired_reason"] = *reason;
+  }
+  check.numbers["p_value"] = t.p_value;
+  check.numbers["statistic"] = t.statistic;
+  check.numbers["value"] = median_x / median_y;
+  check.numbers["median_norm_us"] = median_x;
+  check.numbers["baseline_median_norm_us"] = median_y;
+  check.numbers["trials"] = x.size();
+  check.numbers["baseline_trials"] = y.size();
+  check.passed = !(t.p_value < alpha);
+  check.detail = "normalised tick CPU p50, median " + fixed(median_x, 1) + " us vs baseline " +
+                 fixed(median_y, 1) + " us (ratio " + fixed(median_x / median_y, 2) + ", allowed " +
+                 fixed(factor, 2) + "); " + test + (check.passed ? " >= " : " < ") + p_text(alpha) +
+                 (check.passed ? ": not significantly slower than allowed"
+                               : ": significantly slower than allowed");
+  return check;
+}
+
 /// The `gate:` block of a results folder's suite.yaml. That file is the suite as run (each
 /// scenario's trial document expanded), not a suite to read again: only its gate is read.
 GateConfig read_results_gate(const fs::path& file) {
@@ -293,7 +395,8 @@ json baseline_json(const GateRun& run) {
                         {"scenario", s.name},
                         {"seed", t.seed},
                         {"parameters", t.parameters},
-                        {"outcome", t.outcome}});
+                        {"outcome", t.outcome},
+                        {"tick_cpu_p50_norm_us", number_or_null(t.tick_cpu_p50_norm_us)}});
     }
   }
   json j = {{"kind", kBaselineKind},
@@ -388,6 +491,58 @@ GateReport evaluate_gate(const GateConfig& config, const GateRun& candidate,
             "errors " + std::to_string(s.errors) + " " + (ok ? "<= " : "> ") +
                 std::to_string(*rule.max_errors),
             {{"value", s.errors}, {"limit", *rule.max_errors}});
+      }
+      if (rule.max_tick_p99_ms) {
+        const double limit = *rule.max_tick_p99_ms;
+        if (!s.tick_cpu_p99_max_us) {
+          add("max_tick_p99_ms", false, "no tick times measured (no trial timed a controller tick)",
+              {{"value", nullptr}, {"limit", limit}});
+        } else {
+          const double v = *s.tick_cpu_p99_max_us / 1000.0;
+          const bool ok = v <= limit + kSlack;
+          add("max_tick_p99_ms", ok,
+              "largest per-trial p99 of tick CPU time " + fixed(v, 3) + " ms (this machine) " +
+                  (ok ? "<= " : "> ") + fixed(limit, 3) + " ms",
+              {{"value", v}, {"limit", limit}});
+        }
+      }
+      if (rule.max_tick_slowdown && baseline) {
+        if (const GateScenario* b = baseline->find(s.name)) {
+          report.checks.push_back(tick_slowdown(candidate, s, *baseline, *b,
+                                                *rule.max_tick_slowdown, 1.0 - report.confidence));
+        }
+      }
+    }
+    if (rule.max_tick_slowdown && !baseline) {
+      report.notes.push_back("max_tick_slowdown (scenarios '" + rule.scenarios +
+                             "'): no baseline given, not checked");
+    }
+    if (rule.min_real_time_factor && matched) {
+      // Over every timed trial of the matched scenarios: sim time / normalised CPU time.
+      const double limit = *rule.min_real_time_factor;
+      double sim_s = 0.0, normalised_cpu_s = 0.0;
+      for (const GateScenario& s : candidate.scenarios) {
+        if (!glob_match(rule.scenarios, s.name) || !s.real_time_factor_norm) continue;
+        if (!(*s.real_time_factor_norm > 0.0)) continue;
+        sim_s += s.compute_sim_time_s;
+        normalised_cpu_s += s.compute_sim_time_s / *s.real_time_factor_norm;
+      }
+      if (!(normalised_cpu_s > 0.0)) {
+        report.checks.push_back({rule.scenarios,
+                                 "min_real_time_factor",
+                                 false,
+                                 "no real-time factor measured (no trial timed a controller tick)",
+                                 {{"value", nullptr}, {"limit", limit}}});
+      } else {
+        const double v = sim_s / normalised_cpu_s;
+        const bool ok = v >= limit - kSlack;
+        report.checks.push_back({rule.scenarios,
+                                 "min_real_time_factor",
+                                 ok,
+                                 "real-time factor per CPU second on the reference machine " +
+                                     fixed(v, 2) + " (" + fixed(sim_s, 1) + " s simulated) " +
+                                     (ok ? ">= " : "< ") + fixed(limit, 2),
+                                 {{"value", v}, {"limit", limit}, {"sim_time_s", sim_s}}});
       }
     }
     if (!matched) {

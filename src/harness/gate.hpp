@@ -23,6 +23,9 @@ struct GateTrial {
   nlohmann::json parameters = nlohmann::json::object();  ///< key path -> drawn value
   std::string outcome;  ///< success, tipped_over, ..., as in the record
   bool success = false;
+  /// The trial's median tick CPU time on the reference machine (p50 x reference /
+  /// calibration), µs; nullopt when no tick was timed.
+  std::optional<double> tick_cpu_p50_norm_us;
 };
 
 /// One scenario of a run: the numbers the rules look at.
@@ -36,7 +39,14 @@ struct GateScenario {
   std::optional<double> p95_max_tilt_rad;  ///< p95 over trials of each trial's max tilt
   std::optional<double> collision_rate;    ///< hull collisions per trial
   double wall_time_s = 0.0;                ///< sum over the scenario's trials
-  std::vector<GateTrial> trial_list;       ///< empty when read from a summary.json
+  double sim_time_s = 0.0;                 ///< sum over the scenario's trials
+  /// Controller compute (summary.json's `compute`); nullopt when no trial timed a tick.
+  std::optional<double> tick_cpu_p99_max_us;   ///< largest per-trial p99 of tick CPU time
+  std::optional<double> tick_cpu_p50_norm_us;  ///< median over trials of the normalised p50
+  /// Sim time / normalised CPU time over the timed trials, and their sim time.
+  std::optional<double> real_time_factor_norm;
+  double compute_sim_time_s = 0.0;
+  std::vector<GateTrial> trial_list;  ///< empty when read from a summary.json
   double success_rate() const { return trials ? double(successes) / double(trials) : 0.0; }
 };
 

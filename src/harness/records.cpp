@@ -165,6 +165,19 @@ std::string record_shape_problem(const json& r) {
   if (r.contains("parameters") && !r["parameters"].is_object()) {
     return "'parameters' is not an object";
   }
+  if (r.contains("compute")) {
+    const json& compute = r["compute"];
+    if (!compute.is_null() && !compute.is_object()) return "'compute' is not an object or null";
+    if (compute.is_object()) {
+      for (const auto& [key, value] : compute.items()) {
+        // A number, a flag, or an object of numbers (p50, p99, max).
+        const bool ok =
+            is_number_or_null(value) || value.is_boolean() ||
+            (value.is_object() && std::all_of(value.begin(), value.end(), is_number_or_null));
+        if (!ok) return "'compute." + key + "' is not a number, a flag or an object of numbers";
+      }
+    }
+  }
   if (r.contains("flags")) {
     const json& flags = r["flags"];
     if (!flags.is_array() ||
@@ -208,6 +221,7 @@ json trial_record(const Trial& trial, const TrialResult& result) {
   j["wall_time_s"] = number(result.wall_time_s);
   j["real_time_factor"] =
       result.wall_time_s > 0.0 ? number(result.metrics.sim_time_s / result.wall_time_s) : json();
+  j["compute"] = compute_json(result.compute);
   return j;
 }
 
@@ -229,6 +243,7 @@ json unresolved_trial_record(const std::string& suite, const std::string& scenar
 
 json without_wall_time(json record) {
   for (const std::string& f : wall_time_fields()) record.erase(f);
+  record.erase("compute");
   return record;
 }
 
@@ -341,6 +356,11 @@ void RecordWriter::append(const json& record) {
   }
 }
 
+/// The record's compute block in trials.csv, after the wall-time columns (µs).
+constexpr const char* kComputeColumns[] = {"tick_cpu_p50_us",      "tick_cpu_p99_us",
+                                           "tick_cpu_max_us",      "tick_wall_p99_us",
+                                           "tick_cpu_p50_norm_us", "tick_cpu_p99_norm_us"};
+
 std::string records_csv(const std::vector<json>& records) {
   static const std::vector<std::string> kIdentity = {
       "trial_id", "suite",   "scenario", "trial_index",   "grid_point", "repetition", "seed",
@@ -363,6 +383,7 @@ std::string records_csv(const std::vector<json>& records) {
   header.insert(header.end(), parameter_columns.begin(), parameter_columns.end());
   header.insert(header.end(), metric_columns.begin(), metric_columns.end());
   for (const auto& f : wall_time_fields()) header.push_back(f);
+  for (const char* f : kComputeColumns) header.push_back(f);
   for (size_t c = 0; c < header.size(); ++c) out << (c ? "," : "") << header[c];
   out << "\n";
   for (size_t i = 0; i < records.size(); ++i) {
@@ -387,6 +408,16 @@ std::string records_csv(const std::vector<json>& records) {
     for (const auto& key : parameter_columns) put(flat[i].count(key) ? flat[i][key] : json());
     for (const auto& key : metric_columns) put(flat[i].count(key) ? flat[i][key] : json());
     for (const auto& f : wall_time_fields()) put(r.contains(f) ? r[f] : json());
+    const std::optional<TrialCompute> compute = trial_compute(r);
+    if (compute) {
+      for (double v : {compute->tick_cpu_p50_us, compute->tick_cpu_p99_us, compute->tick_cpu_max_us,
+                       compute->tick_wall_p99_us, compute->normalised(compute->tick_cpu_p50_us),
+                       compute->normalised(compute->tick_cpu_p99_us)}) {
+        put(json(v));
+      }
+    } else {
+      for (size_t c = 0; c < std::size(kComputeColumns); ++c) put(json());
+    }
     out << "\n";
   }
   return out.str();

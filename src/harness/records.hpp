@@ -24,7 +24,8 @@ nlohmann::json trial_record(const Trial& trial, const TrialResult& result);
 nlohmann::json unresolved_trial_record(const std::string& suite, const std::string& scenario,
                                        uint64_t index, uint64_t seed, const std::string& message);
 
-/// A copy of `record` without wall_time_fields(), for comparisons.
+/// A copy of `record` without wall_time_fields() and its `compute` block (tick times and
+/// calibration, which vary like wall time), for comparisons.
 nlohmann::json without_wall_time(nlohmann::json record);
 
 /// One line of trials.jsonl (compact, '\n'-terminated).

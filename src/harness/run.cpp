@@ -16,6 +16,7 @@
 #include "core/text.hpp"
 #include "core/version.hpp"
 #include "harness/aggregate.hpp"
+#include "harness/compute.hpp"
 #include "harness/inputs.hpp"
 #include "harness/progress.hpp"
 #include "harness/records.hpp"
@@ -64,6 +65,12 @@ json run_context(const SuiteSpec& suite, const std::vector<InputFile>& inputs,
                                   std::to_string(options.selection.shard_count)}};
   j["jobs"] = jobs;
   j["isolate"] = options.isolate;
+  // The machine at the start, on the main thread; each record has its trial's own calibration.
+  const Calibration calibration = measure_calibration(25);
+  j["calibration"] = {{"workload", "crawlbench calibration kernel v1 (src/harness/compute.cpp)"},
+                      {"reference_us", kReferenceCalibrationUs},
+                      {"cpu_us", calibration.cpu_us},
+                      {"wall_us", calibration.wall_us}};
   for (const auto& [key, value] : options.extra_context.items()) j[key] = value;
   return j;
 }

@@ -1,10 +1,13 @@
 #pragma once
-/// One-sided significance tests of a drop in success probability between a baseline and a
-/// candidate run: McNemar's exact test on paired trials (the same trial seeds in both runs),
-/// Fisher's exact test and the pooled two-proportion z-test on unpaired runs. Pure functions
-/// on counts, no I/O. Used by the gate (src/harness/gate.hpp).
+/// One-sided significance tests between a baseline and a candidate run. Of a drop in success
+/// probability: McNemar's exact test on paired trials (the same trial seeds in both runs),
+/// Fisher's exact test and the pooled two-proportion z-test on unpaired runs. Of a slowdown of
+/// the controller's tick beyond an allowed factor: the exact sign test on paired trials,
+/// Mann-Whitney's U test on unpaired ones. Pure functions, no I/O. Used by the gate
+/// (src/harness/gate.hpp).
 
 #include <cstddef>
+#include <vector>
 
 namespace crawlbench::harness {
 
@@ -41,5 +44,32 @@ struct TwoProportionZ {
   double p_value = 0.5;
 };
 TwoProportionZ two_proportion_z_regression(size_t k1, size_t n1, size_t k2, size_t n2);
+
+/// Whether a candidate's per-trial costs exceed `factor` times the baseline's (one-sided).
+struct SlowdownTest {
+  double p_value = 1.0;    ///< small: the candidate is slower than factor x baseline
+  size_t n = 0;            ///< pairs with a nonzero difference (sign test); n1 + n2 (U test)
+  double statistic = 0.0;  ///< pairs slower than the factor (sign test); U (U test)
+  bool exact = true;       ///< false: U's normal approximation (more than 100 values)
+};
+
+/// The exact sign test on paired costs (candidate[i] and baseline[i] from the same trial):
+/// d_i = ln(candidate[i] / baseline[i]) − ln(factor). H0: P(d > 0) <= 1/2, i.e. the median
+/// slowdown is at most `factor`; p = P(X >= k), X ~ Bin(n, 1/2), k the pairs with d > 0 and n
+/// those with d != 0. Exact, and it assumes nothing of the costs' distribution but independent
+/// pairs (the Wilcoxon signed-rank test would also assume a symmetric d). Costs must be > 0,
+/// factor > 0; throws std::invalid_argument otherwise or for unequal lengths.
+SlowdownTest sign_test_slowdown(const std::vector<double>& candidate,
+                                const std::vector<double>& baseline, double factor);
+
+/// Mann-Whitney's U test on unpaired costs: candidate / factor against baseline, one-sided for
+/// a larger candidate. U = #{(i, j): candidate[i] / factor > baseline[j]} + #{ties} / 2; p =
+/// P(U >= u) under H0 (the candidate's costs are the baseline's times `factor` in
+/// distribution: every assignment of the pooled values to the two groups equally likely).
+/// Exact by counting those assignments (mid-ranks for ties) when n1 + n2 <= 100; beyond, the
+/// normal approximation with tie and continuity corrections. Throws std::invalid_argument for
+/// factor <= 0.
+SlowdownTest mann_whitney_slowdown(const std::vector<double>& candidate,
+                                   const std::vector<double>& baseline, double factor);
 
 }  // namespace crawlbench::harness

@@ -1,6 +1,7 @@
 #include "harness/simulation_runner.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -11,7 +12,9 @@
 #include "control/api_adapter.hpp"
 #include "control/command_source.hpp"
 #include "control/controller_factory.hpp"
+#include "control/external_controller.hpp"
 #include "core/error.hpp"
+#include "harness/compute.hpp"
 #include "harness/suite.hpp"
 #include "sensors/imu.hpp"
 #include "sensors/lidar.hpp"
@@ -235,6 +238,7 @@ std::shared_ptr<const robot::RobotModel> SimulationRunner::robot_model(const fs:
 }
 
 TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& context) const {
+  const double trial_cpu0 = thread_cpu_s();
   auto document = load_trial_document(trial);
   const TrialSetup setup = read_setup(document->root());
   document->finish();
@@ -318,6 +322,13 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
   // What the metrics and a TickObserver may see of the controller's internals: only a
   // built-in's.
   const auto* builtin = dynamic_cast<const control::BuiltinController*>(controller.get());
+  // What each tick costs (issue 22): the thread's CPU time inside tick(), plus an external
+  // controller's child's; the calibration of this worker puts it on the reference machine.
+  const auto* external = dynamic_cast<const control::ExternalController*>(controller.get());
+  CalibrationSampler calibration;
+  TickTimer tick_timer(1024);
+  bool child_cpu_known = external != nullptr;
+  double child_cpu_total_s = 0.0;
   const int steps_per_tick =
       std::max(1, static_cast<int>(std::lround(1.0 / setup.control_rate_hz / world.dt_s())));
   std::vector<core::Pose> X_WL;    // link poses, reused every tick and step
@@ -373,7 +384,32 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
       input.kinematics = &kinematics;
       output = api::TickOutput{};
       try {
+        // The child's CPU clock before and after (a plain flag, not std::optional: GCC 12
+        // warns of a maybe-uninitialised optional here at -O2).
+        double child_cpu0 = 0.0;
+        bool child_timed = false;
+        if (external) {
+          if (const std::optional<double> before = process_cpu_s(external->pid())) {
+            child_cpu0 = *before;
+            child_timed = true;
+          }
+        }
+        const double cpu0 = thread_cpu_s();
+        const auto wall0 = std::chrono::steady_clock::now();
         controller->tick(input, output);
+        const auto wall1 = std::chrono::steady_clock::now();
+        double cpu_s = thread_cpu_s() - cpu0;
+        if (external) {
+          const std::optional<double> child_cpu1 = process_cpu_s(external->pid());
+          if (child_timed && child_cpu1) {
+            cpu_s += *child_cpu1 - child_cpu0;
+            child_cpu_total_s += *child_cpu1 - child_cpu0;
+          } else {
+            child_cpu_known = false;
+          }
+        }
+        tick_timer.add(cpu_s, std::chrono::duration<double>(wall1 - wall0).count());
+        calibration.after_tick();
       } catch (const control::ControllerError& e) {
         observer.fail(e.what());
         break;
@@ -425,7 +461,10 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
   observer.audit_energy(
       audit.largest_injection_J(), static_cast<int>(audit.injections().size()),
       audit.injections().empty() ? std::string() : world.describe(audit.injections().front()));
-  return result_from_observer(observer, context.record_trajectory);
+  TrialResult result = result_from_observer(observer, context.record_trajectory);
+  result.compute = tick_timer.summary(calibration.result(), child_cpu_known,
+                                      thread_cpu_s() - trial_cpu0 + child_cpu_total_s);
+  return result;
 }
 
 namespace {

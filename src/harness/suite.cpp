@@ -146,6 +146,9 @@ struct Reader {
       opt("min_success_lower_bound", rule.min_success_lower_bound, core::Range::closed(0, 1));
       opt("max_p95_tilt_deg", rule.max_p95_tilt_deg, core::Range::closed(0, 180));
       opt("max_collision_rate", rule.max_collision_rate, core::Range::non_negative());
+      opt("max_tick_p99_ms", rule.max_tick_p99_ms, core::Range::positive());
+      opt("max_tick_slowdown", rule.max_tick_slowdown, core::Range::at_least(1));
+      opt("min_real_time_factor", rule.min_real_time_factor, core::Range::positive());
       if (r.has("max_errors")) {
         int e = 0;
         r.read("max_errors", e, core::Range::non_negative());

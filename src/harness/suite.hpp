@@ -32,6 +32,10 @@ struct GateRule {
   std::optional<double> max_p95_tilt_deg;         ///< in [0, 180]
   std::optional<double> max_collision_rate;       ///< hull collisions per trial, >= 0
   std::optional<int> max_errors;                  ///< >= 0
+  /// Controller compute (src/harness/README.md, "Controller compute"):
+  std::optional<double> max_tick_p99_ms;       ///< largest per-trial p99 of tick CPU time, ms, > 0
+  std::optional<double> max_tick_slowdown;     ///< allowed factor over the baseline, >= 1
+  std::optional<double> min_real_time_factor;  ///< normalised, over the matched scenarios, > 0
 };
 
 /// The `gate:` block, validated here and kept for the gate.

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "harness/compute.hpp"
 #include "harness/distributions.hpp"
 #include "harness/metrics.hpp"
 
@@ -89,6 +90,8 @@ struct TrialResult {
   TrialMetrics metrics;
   std::vector<TrajectoryRow> trajectory;  ///< at metrics.record_rate_hz when recorded
   double wall_time_s = 0.0;               ///< set by the scheduler
+  /// What the controller's ticks cost (nullopt when no tick ran); varies between runs.
+  std::optional<ControllerCompute> compute;
 };
 
 /// The result of an observer, packaged (what a runner usually returns at the end).

@@ -363,6 +363,32 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
     h << "<p class=\"warn\">summary.json is missing: run crawlbench run to the end, or merge.</p>";
   }
 
+  // Controller compute (src/harness/README.md, "Controller compute").
+  if (at(overall, {"compute", "trials"}).is_number() &&
+      at(overall, {"compute", "trials"}).get<double>() > 0) {
+    h << "<h3>Controller compute</h3>\n<p>CPU time per control tick, µs: the median over "
+         "trials of each trial's p50 and p99, and the largest p99; normalised to the reference "
+         "machine by each trial's calibration. Real-time factor: wall (this run) and per CPU "
+         "second on the reference machine.</p>\n<table>\n<tr><th class=\"l\">scenario</th>"
+         "<th>tick p50</th><th>tick p99</th><th>largest p99</th><th>p50 normalised</th>"
+         "<th>p99 normalised</th><th>real-time factor</th><th>normalised</th></tr>\n";
+    auto compute_row = [&](const std::string& name, const json& g) {
+      h << "<tr><td class=\"l\">" << core::escape_xml(name) << "</td><td>"
+        << fmt(at(g, {"compute", "tick_cpu_us", "p50"}), 0) << "</td><td>"
+        << fmt(at(g, {"compute", "tick_cpu_us", "p99"}), 0) << "</td><td>"
+        << fmt(at(g, {"compute", "tick_cpu_us", "p99_max"}), 0) << "</td><td>"
+        << fmt(at(g, {"compute", "tick_cpu_norm_us", "p50"}), 0) << "</td><td>"
+        << fmt(at(g, {"compute", "tick_cpu_norm_us", "p99"}), 0) << "</td><td>"
+        << fmt(at(g, {"real_time_factor"}), 1) << "</td><td>"
+        << fmt(at(g, {"compute", "real_time_factor_norm"}), 1) << "</td></tr>\n";
+    };
+    if (summary.contains("scenarios")) {
+      for (const json& g : summary["scenarios"]) compute_row(g.value("scenario", "?"), g);
+    }
+    compute_row("all", overall);
+    h << "</table>\n";
+  }
+
   // Parameter bins.
   if (overall.is_object() && overall.contains("parameters") && !overall["parameters"].empty()) {
     h << "<h3>By parameter (all scenarios)</h3>\n";

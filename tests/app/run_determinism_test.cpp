@@ -30,6 +30,7 @@ std::vector<nlohmann::json> records(const fs::path& dir) {
     nlohmann::json record = nlohmann::json::parse(line);
     record.erase("wall_time_s");
     record.erase("real_time_factor");
+    record.erase("compute");  // tick times and calibration: the machine, not the trial
     out.push_back(record);
   }
   return out;

@@ -27,4 +27,11 @@ target_compile_definitions(plugin_example_test PRIVATE CRAWLBENCH_BUILD_DIR="${P
 crawlbench_test(external_suite_test SOURCES external_suite_test.cpp LABEL integration
   DEPS nlohmann_json::nlohmann_json)
 add_dependencies(external_suite_test crawlbench)
+# The compute gate on real physics: the example plugin with more work per tick, gated
+# against a baseline run; and under a busy neighbour on the same core (taskset).
+crawlbench_test(compute_gate_test SOURCES compute_gate_test.cpp LABEL integration
+  DEPS nlohmann_json::nlohmann_json)
+add_dependencies(compute_gate_test crawlbench leveling_plugin_module)
+target_compile_definitions(compute_gate_test PRIVATE
+  LEVELING_PLUGIN="$<TARGET_FILE:leveling_plugin_module>")
 crawlbench_test(api_adapter_test SOURCES api_adapter_test.cpp DEPS crawlbench::control)

@@ -80,9 +80,9 @@ TEST(PluginExample, BuiltOutOfTreeAgainstTheInstallGivesTheBuiltinRecords) {
   for (auto& [name, by_id] : records) {
     for (auto& [id, record] : by_id) {
       EXPECT_NE(record["outcome"], "error") << name << " " << id << ": " << record["message"];
-      // Wall-clock fields differ run to run; the scenario hash is the hash of the trial's
-      // resolved document, whose controller block is what differs on purpose.
-      for (const char* key : {"wall_time_s", "real_time_factor", "scenario_hash"}) {
+      // Wall-clock fields and tick times differ run to run; the scenario hash is the hash of
+      // the trial's resolved document, whose controller block is what differs on purpose.
+      for (const char* key : {"wall_time_s", "real_time_factor", "compute", "scenario_hash"}) {
         record.erase(key);
       }
       // The swept gain is `controller.params.gain_per_s` for the plugin and the external

@@ -50,6 +50,8 @@ endif()
 # Significance tests on hand-computed values; the gate, junit.xml (schema and a JUnit
 # consumer: xmllint and python3-junitparser) and the SQLite history on synthetic runs.
 crawlbench_test(harness_significance_test SOURCES significance_test.cpp DEPS crawlbench::harness)
+# The controller compute block of a record: tick percentiles, calibration, clocks.
+crawlbench_test(harness_compute_test SOURCES compute_test.cpp DEPS crawlbench::harness)
 crawlbench_test(harness_gate_test LABEL integration
   SOURCES gate_test.cpp DEPS crawlbench_harness_testing)
 

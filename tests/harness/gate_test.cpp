@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "harness/compute.hpp"
 #include "harness/history.hpp"
 #include "harness/junit.hpp"
 #include "harness/records.hpp"
@@ -287,6 +288,123 @@ TEST(Gate, SaysWhenItCannotTestTiltOrCollisionsForARegression) {
       << text;
 }
 
+/// Adds each trial's compute block: tick CPU p50 `p50_us` x (1, 1.1, 1.2 by index: the terrain
+/// and path change a trial's cost), p99 twice that, on a worker whose calibration took
+/// `calibration_us` (CPU and wall).
+std::vector<json> with_ticks(std::vector<json> records, double p50_us, double calibration_us) {
+  for (size_t i = 0; i < records.size(); ++i) {
+    const double p50 = p50_us * (1.0 + 0.1 * static_cast<double>(i % 3));
+    records[i]["metrics"]["sim_time_s"] = 10.0;
+    records[i]["compute"] = {{"ticks", 200},
+                             {"tick_cpu_us", {{"p50", p50}, {"p99", 2 * p50}, {"max", 3 * p50}}},
+                             {"tick_wall_us", {{"p50", p50}, {"p99", 2 * p50}, {"max", 3 * p50}}},
+                             {"includes_child_cpu", false},
+                             {"calibration_cpu_us", calibration_us},
+                             {"calibration_wall_us", calibration_us},
+                             {"trial_cpu_s", 1.5}};
+  }
+  return records;
+}
+
+TEST(GateCompute, TheTickBudgetIsTheLargestPerTrialP99) {
+  GateRule rule;
+  rule.max_tick_p99_ms = 2.0;
+  // p99s 1.6, 1.76, 1.92 ms: within 2 ms; then p50 1000 us: p99s up to 2.4 ms.
+  GateReport r =
+      evaluate_gate(rules(rule), run_of({with_ticks(trials("step", 6, 6), 800, 400)}), nullptr);
+  EXPECT_TRUE(r.passed) << gate_text(r);
+  EXPECT_TRUE(
+      contains(check(r, "step", "max_tick_p99_ms").detail, "1.920 ms (this machine) <= 2.000 ms"))
+      << gate_text(r);
+  r = evaluate_gate(rules(rule), run_of({with_ticks(trials("step", 6, 6), 1000, 400)}), nullptr);
+  EXPECT_FALSE(r.passed);
+  EXPECT_DOUBLE_EQ(check(r, "step", "max_tick_p99_ms").numbers["value"].get<double>(), 2.4);
+  // No tick timed (records without compute): the rule fails, it does not pass unseen.
+  r = evaluate_gate(rules(rule), run_of({trials("step", 6, 6)}), nullptr);
+  EXPECT_FALSE(r.passed);
+  EXPECT_TRUE(contains(check(r, "step", "max_tick_p99_ms").detail, "no tick times measured"));
+}
+
+TEST(GateCompute, ThreeTimesSlowerFailsTheSlowdownRuleTheSameCostPasses) {
+  GateRule rule;
+  rule.max_tick_slowdown = 1.5;
+  const GateRun baseline = run_of({with_ticks(trials("step", 10, 10), 400, 400)}, "base");
+  // 3x the cost on the same machine: all 10 paired ratios above 1.5, p = 2^-10.
+  GateReport r = evaluate_gate(rules(rule), run_of({with_ticks(trials("step", 10, 10), 1200, 400)}),
+                               &baseline);
+  const GateCheck& slower = check(r, "step", "max_tick_slowdown");
+  EXPECT_FALSE(slower.passed) << gate_text(r);
+  EXPECT_EQ(slower.numbers["test"], "sign_exact");
+  EXPECT_NEAR(slower.numbers["p_value"].get<double>(), 1.0 / 1024.0, 1e-15);
+  EXPECT_NEAR(slower.numbers["value"].get<double>(), 3.0, 1e-12);
+  EXPECT_TRUE(contains(slower.detail, "ratio 3.00, allowed 1.50")) << slower.detail;
+  EXPECT_TRUE(contains(slower.detail, "10 of 10 slower than 1.50x")) << slower.detail;
+  // The same cost: passes.
+  r = evaluate_gate(rules(rule), run_of({with_ticks(trials("step", 10, 10), 400, 400)}), &baseline);
+  EXPECT_TRUE(r.passed) << gate_text(r);
+  EXPECT_DOUBLE_EQ(check(r, "step", "max_tick_slowdown").numbers["p_value"].get<double>(), 1.0);
+  // The same controller on a machine twice as slow: raw ticks 2x, so is the calibration.
+  r = evaluate_gate(rules(rule), run_of({with_ticks(trials("step", 10, 10), 800, 800)}), &baseline);
+  EXPECT_TRUE(r.passed) << gate_text(r);
+  EXPECT_NEAR(check(r, "step", "max_tick_slowdown").numbers["value"].get<double>(), 1.0, 1e-12);
+  // 3x on a machine twice as fast: still 3x once normalised.
+  r = evaluate_gate(rules(rule), run_of({with_ticks(trials("step", 10, 10), 600, 200)}), &baseline);
+  EXPECT_FALSE(r.passed) << gate_text(r);
+}
+
+TEST(GateCompute, UnpairedRunsUseMannWhitney) {
+  GateRule rule;
+  rule.max_tick_slowdown = 1.5;
+  const GateRun baseline = run_of({with_ticks(trials("step", 6, 6), 400, 400)}, "base");
+  // Other seeds: unpaired. All 6 candidate values / 1.5 above all 6 baseline values: the one
+  // assignment of C(12, 6) = 924 with U = 36.
+  const GateRun candidate = run_of({with_ticks(trials("step", 6, 6, 20.0, 0, 5000), 1200, 400)});
+  const GateReport r = evaluate_gate(rules(rule), candidate, &baseline);
+  const GateCheck& c = check(r, "step", "max_tick_slowdown");
+  EXPECT_FALSE(c.passed);
+  EXPECT_EQ(c.numbers["test"], "mann_whitney_exact");
+  EXPECT_DOUBLE_EQ(c.numbers["statistic"].get<double>(), 36.0);
+  EXPECT_NEAR(c.numbers["p_value"].get<double>(), 1.0 / 924.0, 1e-15);
+}
+
+TEST(GateCompute, SlowdownWithoutPerTrialTimesIsNotPassedUnseen) {
+  GateRule rule;
+  rule.max_tick_slowdown = 1.5;
+  const GateRun candidate = run_of({with_ticks(trials("step", 6, 6), 1200, 400)});
+  // No baseline: a note (the first run of a history has none), no check.
+  GateReport r = evaluate_gate(rules(rule), candidate, nullptr);
+  EXPECT_TRUE(r.passed);
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_TRUE(contains(r.notes.back(), "max_tick_slowdown")) << r.notes.back();
+  // A baseline without tick times (recorded before they existed): the check fails.
+  const GateRun old = run_of({trials("step", 6, 6)}, "old");
+  r = evaluate_gate(rules(rule), candidate, &old);
+  EXPECT_FALSE(check(r, "step", "max_tick_slowdown").passed);
+  EXPECT_TRUE(contains(check(r, "step", "max_tick_slowdown").detail,
+                       "no per-trial tick times in the baseline"));
+}
+
+TEST(GateCompute, RealTimeFactorIsNormalisedByEachWorkersCalibration) {
+  GateRule rule;
+  rule.min_real_time_factor = 12.0;
+  // 10 s simulated in 1.5 s of CPU per trial: 6.67x. A calibration twice the reference (a
+  // machine twice as slow): 13.3x on the reference machine.
+  GateReport r =
+      evaluate_gate(rules(rule),
+                    run_of({with_ticks(trials("step", 4, 4), 400, 2 * kReferenceCalibrationUs),
+                            with_ticks(trials("flat", 4, 4), 400, 2 * kReferenceCalibrationUs)}),
+                    nullptr);
+  const GateCheck& c = check(r, "*", "min_real_time_factor");
+  EXPECT_TRUE(c.passed) << gate_text(r);
+  EXPECT_NEAR(c.numbers["value"].get<double>(), 10.0 / 1.5 * 2.0, 1e-9);
+  EXPECT_DOUBLE_EQ(c.numbers["sim_time_s"].get<double>(), 80.0);
+  // On the reference machine itself the same numbers are 6.67x: fails.
+  r = evaluate_gate(rules(rule),
+                    run_of({with_ticks(trials("step", 4, 4), 400, kReferenceCalibrationUs)}),
+                    nullptr);
+  EXPECT_FALSE(check(r, "*", "min_real_time_factor").passed) << gate_text(r);
+}
+
 class GateFiles : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -332,6 +450,19 @@ TEST_F(GateFiles, BaselineFileRoundTripKeepsPairing) {
   EXPECT_EQ(check(r, "step", "regression.success").numbers["test"], "mcnemar_exact");
   EXPECT_NEAR(check(r, "step", "regression.success").numbers["p_value"].get<double>(), 1.0 / 64.0,
               1e-15);
+}
+
+TEST_F(GateFiles, BaselineFileKeepsTheTickTimesToPairOn) {
+  const GateRun baseline = run_of({with_ticks(trials("step", 6, 6), 400, 400)});
+  write(dir_ / "baseline.json", baseline_json(baseline).dump(1));
+  const GateRun read_back = read_gate_run(dir_ / "baseline.json");
+  GateRule rule;
+  rule.max_tick_slowdown = 1.5;
+  const GateReport r =
+      evaluate_gate(rules(rule), run_of({with_ticks(trials("step", 6, 6), 1200, 400)}), &read_back);
+  const GateCheck& c = check(r, "step", "max_tick_slowdown");
+  EXPECT_EQ(c.numbers["test"], "sign_exact");
+  EXPECT_NEAR(c.numbers["p_value"].get<double>(), 1.0 / 64.0, 1e-15);
 }
 
 TEST_F(GateFiles, SummaryJsonBaselineIsUnpaired) {

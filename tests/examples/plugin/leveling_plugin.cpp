@@ -5,10 +5,17 @@
 //   dθ_f/dt = gain·(−σ_f·pitch' + λ_f·roll') − leak·(θ_f − nominal),
 // σ_f = +1 front / −1 rear, λ_f = +1 left / −1 right, pitch' and roll' the IMU angles with a
 // deadband, θ_f clamped to ±joint_limit.
+//
+// `burn_iterations` (default 0) adds a fixed amount of arithmetic to every tick without
+// changing its output: the tests of the compute gate (issue 22) use it to make a controller
+// slower by a chosen factor. Work, not a timed wait, so that its cost scales with the machine
+// as a real controller's does.
 
 #include <algorithm>
 #include <cmath>
 #include <crawlbench/controller.hpp>
+#include <cstdint>
+#include <stdexcept>
 
 namespace {
 
@@ -24,8 +31,12 @@ class LevelingController final : public crawlbench::api::Controller {
         nominal_rad_(params.number("nominal_deg", 0.0) * kPi / 180.0),
         joint_limit_rad_(params.has("joint_limit_deg")
                              ? params.number("joint_limit_deg", 70.0) * kPi / 180.0
-                             : 1.2217304763960306) {
+                             : 1.2217304763960306),
+        burn_iterations_(params.number("burn_iterations", 0.0)) {
     if (gain_per_s_ < 0 || leak_per_s_ < 0) throw std::invalid_argument("gains must be >= 0");
+    if (!(burn_iterations_ >= 0 && burn_iterations_ <= 1e10)) {
+      throw std::invalid_argument("burn_iterations must be in [0, 1e10]");
+    }
     reset();
   }
 
@@ -54,6 +65,7 @@ class LevelingController final : public crawlbench::api::Controller {
       out.joint_targets_rad[i] = targets_[i];
     }
     // No belt override and no mode label: out is zeroed, mode null reads as "none".
+    burn();
   }
 
  private:
@@ -62,7 +74,22 @@ class LevelingController final : public crawlbench::api::Controller {
     return x > 0 ? x - deadband_rad_ : x + deadband_rad_;
   }
 
+  // xorshift64 steps whose sum is stored where the compiler must assume it is read.
+  void burn() {
+    uint64_t x = 0x9e3779b97f4a7c15ULL;
+    double sum = 0.0;
+    for (double i = 0; i < burn_iterations_; i += 1.0) {
+      x ^= x << 13;
+      x ^= x >> 7;
+      x ^= x << 17;
+      sum += static_cast<double>(x >> 11);
+    }
+    sink_ = sum;
+  }
+
   double gain_per_s_, leak_per_s_, deadband_rad_, nominal_rad_, joint_limit_rad_;
+  double burn_iterations_;
+  volatile double sink_ = 0.0;
   bool started_ = false;
   double last_time_s_ = 0.0;
   double targets_[4] = {0, 0, 0, 0};
