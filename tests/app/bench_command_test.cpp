@@ -59,6 +59,37 @@ TEST(BenchCommand, RunsOneBenchmarkAndWritesItsNumbers) {
   EXPECT_GT(bench["triangles"].get<double>(), 0.0);
 }
 
+TEST(BenchCommand, ComparesWithABaselineRawAndNormalisedByTheCalibration) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("crawlbench_bench_compare_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string base = (dir / "base.json").string();
+  const std::string args = "bench terrain_bench --filter BM_OracleBuild --min-time 0.01";
+  CommandRun r = run(args + " --out " + base);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(base);
+  nlohmann::json baseline = nlohmann::json::parse(in);
+  ASSERT_GT(baseline["calibration"]["cpu_us"].get<double>(), 0.0) << baseline.dump(1);
+  // A baseline from a machine "twice as fast": its times and its calibration halved, so the
+  // raw ratio is about 2 and the normalised one about 1.
+  for (nlohmann::json& run_ : baseline["programs"][0]["benchmarks"]) {
+    run_["cpu_time"] = run_["cpu_time"].get<double>() / 2;
+  }
+  baseline["calibration"]["cpu_us"] = baseline["calibration"]["cpu_us"].get<double>() / 2;
+  std::ofstream(base) << baseline.dump();
+  r = run(args + " --compare " + base);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "normalised by the calibration")) << r.output;
+  EXPECT_TRUE(contains(r.output, "terrain_bench BM_OracleBuild")) << r.output;
+  EXPECT_TRUE(contains(r.output, "geometric mean")) << r.output;
+  // Not a baseline: bad input, naming the file.
+  std::ofstream(base) << "{\"a\": 1}";
+  r = run(args + " --compare " + base);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "base.json: not a benchmark baseline")) << r.output;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(BenchCommand, UnknownProgramIsBadInputWithASuggestion) {
   const CommandRun r = run("bench terain_bench");
   EXPECT_EQ(r.exit_code, 2) << r.output;
