@@ -13,8 +13,9 @@
 # Environment: SANITIZE_BUILD_DIR (default build-asan or build-tsan), SANITIZE_JOBS (build and
 # ctest parallelism, default 2), SANITIZE_TIMEOUT (ctest --timeout, seconds, default 3600; it
 # only applies to tests without a TIMEOUT property of their own, which every gtest has: the
-# thread build multiplies those by 6 instead, CRAWLBENCH_TEST_TIMEOUT_FACTOR). Measured
-# slowdowns on 2 shared cores: ASan about 7-9x, TSan about 4x on physics tests.
+# builds multiply those by 20 (ASan) or 6 (TSan) instead, CRAWLBENCH_TEST_TIMEOUT_FACTOR).
+# Measured slowdowns on 2 shared cores: ASan about 7-9x, TSan about 4x on physics tests, ASan
+# up to 30x on the LiDAR closed-loop tests.
 #
 # Any report fails the run, also one in a child process whose exit status a test does not look
 # at (the crawlbench CLI, MPI ranks, external controllers and benchmark programs are instrumented
@@ -54,11 +55,18 @@ supp=$root/tests/sanitizers
 bash scripts/install-deps.sh --fuzz
 
 # Each test's own TIMEOUT property (600 s unless it says otherwise) wins over ctest --timeout,
-# so both builds multiply them by 6: the longest default tests (PaperExperimentsLidar.
-# StairsDrivingPitchNear45DegInMostPerturbedTrials, about 175 s in Release, and PaperExperiments.
-# ObliqueStepRightFrontFirstInMostPerturbedTrials, 86 s) passed 600 s under TSan (the first)
-# and ASan (both); physics tests ran about 4x (TSan) and 7-9x (ASan) slower than Release here.
-extra=(-DCRAWLBENCH_TEST_TIMEOUT_FACTOR=6)
+# so the builds multiply them: by 6 under TSan, by 20 under ASan. Physics tests ran about 4x
+# (TSan) and 7-9x (ASan) slower than Release here, but the LiDAR closed-loop tests far more
+# under ASan (our ray-scene and point-cloud code is instrumented, each scan millions of
+# accesses): PaperExperimentsLidar.ObliqueStepRightFrontFirstWithExactRangesInMostPerturbed
+# Trials took 2824 s (86 s in Release) and ...StairsDrivingPitchNear45DegInMostPerturbedTrials
+# (about 190 s in Release) passed 3600 s under TSan but not under ASan on 2 loaded cores. The
+# factor only bounds a hung test; no test's pass depends on it.
+if [[ $kind == address ]]; then
+  extra=(-DCRAWLBENCH_TEST_TIMEOUT_FACTOR=20)
+else
+  extra=(-DCRAWLBENCH_TEST_TIMEOUT_FACTOR=6)
+fi
 if [[ $kind == thread ]]; then
   # oneTBB's headers are compiled uninstrumented, like the library itself (see above).
   extra+=("-DCMAKE_CXX_FLAGS=-fsanitize-ignorelist=$supp/tsan-ignore.txt")

@@ -207,9 +207,11 @@ TEST_F(MpiRun, AKilledRankIsReportedAndResumeCompletesTheRun) {
     execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Wait until a few trials are recorded, then kill rank 1 as a crash would.
+  // Wait until a few trials are recorded, then kill rank 1 as a crash would. The deadline only
+  // ends a run that never starts: under ASan with its slow unwinder and a loaded machine, two
+  // ranks took more than 10 s to record their first four trials.
   pid_t victim = -1;
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(180);
   while (std::chrono::steady_clock::now() < give_up) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     if (!fs::exists(out / "trials.jsonl") || read_records(out / "trials.jsonl").size() < 4)
