@@ -90,7 +90,7 @@ bool is_counter_key(const std::string& key) {
 
 void print_table(const nlohmann::json& combined, std::ostream& out) {
   out << "\n"
-      << std::left << std::setw(16) << "program" << std::setw(44) << "benchmark" << std::right
+      << std::left << std::setw(23) << "program" << std::setw(44) << "benchmark" << std::right
       << std::setw(12) << "real" << std::setw(12) << "cpu"
       << "  counters\n";
   for (const nlohmann::json& program : combined["programs"]) {
@@ -100,7 +100,7 @@ void print_table(const nlohmann::json& combined, std::ostream& out) {
         continue;
       }
       const std::string unit = run.value("time_unit", "ns");
-      out << std::left << std::setw(16) << program["name"].get<std::string>() << std::setw(44)
+      out << std::left << std::setw(23) << program["name"].get<std::string>() << std::setw(44)
           << run.value("name", "?") << std::right << std::setw(9)
           << format_number(run.value("real_time", 0.0)) << " " << std::setw(2) << unit
           << std::setw(9) << format_number(run.value("cpu_time", 0.0)) << " " << std::setw(2)
@@ -157,8 +157,8 @@ void print_comparison(const nlohmann::json& now, const nlohmann::json& baseline,
         << format_number(cal_base) << " us)";
   }
   out << "\n"
-      << std::left << std::setw(60) << "benchmark" << std::right << std::setw(12) << "baseline"
-      << std::setw(12) << "now" << std::setw(9) << "ratio" << std::setw(12) << "normalised"
+      << std::left << std::setw(60) << "benchmark" << std::right << std::setw(15) << "baseline"
+      << std::setw(15) << "now" << std::setw(9) << "ratio" << std::setw(12) << "normalised"
       << "\n";
   double log_sum = 0.0, log_sum_norm = 0.0;
   size_t n = 0;
@@ -170,8 +170,8 @@ void print_comparison(const nlohmann::json& now, const nlohmann::json& baseline,
     log_sum += std::log(ratio);
     log_sum_norm += std::log(normalised);
     ++n;
-    out << std::left << std::setw(60) << name << std::right << std::setw(9)
-        << format_number(it->second) << " ns" << std::setw(9) << format_number(t) << " ns"
+    out << std::left << std::setw(60) << name << std::right << std::setw(12)
+        << format_number(it->second) << " ns" << std::setw(12) << format_number(t) << " ns"
         << std::setw(9) << format_number(ratio) << std::setw(12) << format_number(normalised)
         << "\n";
   }
@@ -179,8 +179,8 @@ void print_comparison(const nlohmann::json& now, const nlohmann::json& baseline,
     out << "(no benchmark in both runs)\n";
     return;
   }
-  out << std::left << std::setw(60) << "geometric mean" << std::right << std::setw(12) << ""
-      << std::setw(12) << "" << std::setw(9) << format_number(std::exp(log_sum / double(n)))
+  out << std::left << std::setw(60) << "geometric mean" << std::right << std::setw(15) << ""
+      << std::setw(15) << "" << std::setw(9) << format_number(std::exp(log_sum / double(n)))
       << std::setw(12) << format_number(std::exp(log_sum_norm / double(n))) << "\n";
   size_t only_now = 0, only_base = 0;
   for (const auto& [name, t] : a) only_now += b.count(name) ? 0 : 1;
