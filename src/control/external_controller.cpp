@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -261,17 +262,25 @@ std::string pool_key(const ExternalSpec& spec) {
   return key;
 }
 
+/// The reply's "type" when it is a string; "" when absent or of another kind (json::value()
+/// would throw a type_error for a non-string "type", which is a wrong reply, not a crash).
+std::string reply_type(const nlohmann::json& reply) {
+  const auto type = reply.find("type");
+  return type != reply.end() && type->is_string() ? type->get<std::string>() : std::string();
+}
+
 }  // namespace
 
 HelloReply parse_hello_reply(const std::string& line) {
   const nlohmann::json reply = nlohmann::json::parse(line, nullptr, false);
-  if (!reply.is_object() || reply.value("type", "") != "hello") {
+  if (!reply.is_object() || reply_type(reply) != "hello") {
     throw ExternalReplyError("answered hello with " + excerpt(line) +
                              ", not {\"type\": \"hello\", \"protocol\": 1, ...}");
   }
   const auto protocol = reply.find("protocol");
+  // Compared as a 64-bit integer: get<int>() would wrap 4294967297 to protocol 1.
   if (protocol == reply.end() || !protocol->is_number_integer() ||
-      protocol->get<int>() != kExternalProtocolVersion) {
+      protocol->get<int64_t>() != kExternalProtocolVersion) {
     throw ExternalReplyError(
         "speaks protocol " + (protocol == reply.end() ? std::string("(none)") : protocol->dump()) +
         "; this crawlbench speaks protocol " + std::to_string(kExternalProtocolVersion));
@@ -304,7 +313,7 @@ void parse_ready_reply(const std::string& line) {
   if (reply.is_object() && reply.contains("error") && reply["error"].is_string()) {
     throw ExternalReplyError("refused the reset: " + reply["error"].get<std::string>());
   }
-  if (!reply.is_object() || reply.value("type", "") != "ready") {
+  if (!reply.is_object() || reply_type(reply) != "ready") {
     throw ExternalReplyError("replied to reset with " + excerpt(line) +
                              ", not {\"type\": \"ready\"}");
   }

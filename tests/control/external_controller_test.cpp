@@ -236,6 +236,15 @@ TEST(ExternalReplies, AreReadWithoutAChild) {
   EXPECT_THROW(parse_hello_reply(R"({"type":"hello","protocol":2})"), ExternalReplyError);
   EXPECT_NO_THROW(parse_ready_reply(R"({"type":"ready"})"));
   EXPECT_THROW(parse_ready_reply(R"({"error":"no"})"), ExternalReplyError);
+  // A "type" that is not a string is a wrong reply, not a JSON type error escaping the reader
+  // (an external_reply fuzz finding, kept in tests/fuzz/regressions/external_reply/); a
+  // protocol number that only wraps to 1 as an int is not protocol 1.
+  for (const char* reply : {R"({"type":1})", R"({"type":["hello"],"protocol":1})",
+                            R"({"type":"hello","protocol":4294967297})"}) {
+    EXPECT_THROW(parse_hello_reply(reply), ExternalReplyError) << reply;
+  }
+  EXPECT_THROW(parse_ready_reply(R"({"type":1})"), ExternalReplyError);
+  EXPECT_THROW(parse_ready_reply(R"({"type":null})"), ExternalReplyError);
   api::TickOutput out{};
   std::string mode;
   parse_tick_reply(R"({"targets_rad":[0.1,-0.2,0.3,-0.4],"belt_speed_mps":0.2,"mode":"climb"})",
