@@ -75,13 +75,11 @@ json compute_stats(const std::vector<const json*>& group) {
             {"sim_time_s", sim_time},
             {"tick_cpu_us", spread(p50, p99)},
             {"tick_cpu_norm_us", spread(norm_p50, norm_p99)},
-            {"tick_cpu_max_us", number(percentile(max, 100))},
             {"tick_wall_p99_max_us", number(percentile(wall_p99, 100))},
             {"calibration_cpu_us", number(percentile(calibration, 50))},
             {"real_time_factor_norm",
              normalised_cpu > 0 ? json(sim_time / normalised_cpu) : json(nullptr)}};
-  c["tick_cpu_us"]["max"] = c["tick_cpu_max_us"];
-  c.erase("tick_cpu_max_us");
+  c["tick_cpu_us"]["max"] = number(percentile(max, 100));
   return c;
 }
 

@@ -7,8 +7,6 @@
 /// in the record's `compute` block, outside `metrics`, and determinism checks ignore them
 /// (records.hpp, without_wall_time).
 
-#include <time.h>
-
 #include <cstddef>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -21,7 +19,8 @@ namespace crawlbench::harness {
 /// project's figures were measured on), µs per repetition: normalised tick times are in
 /// "µs on the reference machine", tick × reference / calibration. Only ratios of normalised
 /// times enter the gate's tests, so this constant cancels there; it makes the numbers read as
-/// times. Measured with `crawlbench bench` (ComputeCalibration) on that machine, idle.
+/// times. Measured with `crawlbench bench harness_compute_bench` (BM_CalibrationRepetition)
+/// on that machine: 417-431 µs with another job on its second core.
 inline constexpr double kReferenceCalibrationUs = 400.0;
 
 /// The calibration: the fixed workload's CPU and wall time per repetition on one worker
