@@ -13,7 +13,7 @@ cd "$(dirname "$0")/.."
 crawlbench=build/src/app/crawlbench
 baseline=tests/bench/baseline.json
 # The controller ticks, the map build and flat-ground physics: a minute in all.
-programs=(control_bench controller_api_bench sim_bench harness_compute_bench)
+programs=(control_bench controller_api_bench sim_bench batch_compute_bench)
 filter='BM_PerceptionAndControlTick|BM_BuildMap|BM_Kanazawa_Builtin|BM_Leveling_Builtin|BM_Steps/0/1/0/50|BM_CalibrationRepetition'
 args=("${programs[@]}" --filter "$filter" --min-time 0.5)
 

@@ -1,13 +1,8 @@
-# One folder per layer of DESIGN.md, in dependency order: each layer uses only those before it.
-#   core                 units, frames, RNG streams, errors, strict YAML reading
-#   api                  the public controller API header (installed; plugins build on it)
-#   terrain, robot       pure geometry and models (no Bullet, no Embree)
-#   sim, sensors         the Bullet world and belt model; the Embree LiDAR and the IMU
-#   perception, control  the controller stack: sees only what a real robot sees
-#   harness              suites, Monte Carlo trials, scheduler, metrics, statistics, outputs
-#   report               pictures, replays and the HTML report of a results folder
-#   app                  the crawlbench command line
-foreach(layer core api terrain robot sim sensors perception control harness report app)
+# One folder per layer, added in dependency order: each layer uses only those before it. The
+# layers, what each owns and what each may include: src/README.md (checked by
+# tests/architecture/layer_test.cpp).
+foreach(layer core api terrain robot sim sensors perception control hosting batch analysis study
+              runner distributed report app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -2,7 +2,8 @@
 # Labels: unit (fast, no physics), integration (a few seconds of physics or a CLI run),
 # slow (studies; opt-in with `ctest -L slow`). The default run (README) excludes slow.
 # tests/fuzz: the fuzz targets' bodies, run on their seeds and regression inputs (unit).
-foreach(layer core terrain robot sim sensors perception control harness report app fuzz)
+foreach(layer core terrain robot sim sensors perception control hosting batch analysis study
+              runner distributed report app architecture fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -1,7 +1,7 @@
 # The five experiments of Kanazawa, Sato, Morita 2025 (Section 5.1): steps of 0.20, 0.30 and
 # 0.40 m, stairs of 0.20 m risers at 45 deg, and a 0.30 m step approached at 45 deg, at the
 # paper's 0.2 m/s, with the paper's controller and the oracle map (the paper's dense,
-# occlusion-free cloud). tests/harness/paper_experiments_test.cpp runs it and checks what the
+# occlusion-free cloud). tests/runner/paper_experiments_test.cpp runs it and checks what the
 # paper reports; configs/suites/paper_lidar.yaml runs the same with the accumulated LiDAR map.
 kind: suite
 name: paper

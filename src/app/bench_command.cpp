@@ -17,14 +17,15 @@
 #include <regex>
 #include <sstream>
 
+#include "batch/compute.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "core/version.hpp"
-#include "harness/compute.hpp"
 
 extern char** environ;
 
 namespace crawlbench::app {
+
 namespace {
 
 struct BenchOptions {
@@ -139,7 +140,7 @@ std::map<std::string, double> cpu_times_ns(const nlohmann::json& combined) {
 }
 
 /// --compare: every benchmark of both runs, its CPU time now and in the baseline, the raw
-/// ratio and the ratio normalised by each run's calibration (harness/compute.hpp). Information
+/// ratio and the ratio normalised by each run's calibration (batch/compute.hpp). Information
 /// only: machines differ, so nothing here fails.
 void print_comparison(const nlohmann::json& now, const nlohmann::json& baseline,
                       const std::string& baseline_file, std::ostream& out) {
@@ -259,8 +260,8 @@ void run_bench(const BenchOptions& options, CommandResult& result) {
     }
   }
   // The machine's speed around the programs, so that a comparison across machines can be
-  // normalised (src/harness/README.md, "Controller compute").
-  const harness::Calibration before = harness::measure_calibration(101);
+  // normalised (src/batch/README.md, "Controller compute").
+  const batch::Calibration before = batch::measure_calibration(101);
 
   const std::filesystem::path scratch =
       std::filesystem::temp_directory_path() / ("crawlbench-bench-" + std::to_string(getpid()));
@@ -298,11 +299,11 @@ void run_bench(const BenchOptions& options, CommandResult& result) {
     combined["programs"].push_back(entry);
   }
   std::filesystem::remove_all(scratch);
-  const harness::Calibration after = harness::measure_calibration(101);
+  const batch::Calibration after = batch::measure_calibration(101);
   combined["calibration"] = {{"cpu_us", 0.5 * (before.cpu_us + after.cpu_us)},
                              {"before_cpu_us", before.cpu_us},
                              {"after_cpu_us", after.cpu_us},
-                             {"reference_us", harness::kReferenceCalibrationUs}};
+                             {"reference_us", batch::kReferenceCalibrationUs}};
 
   print_table(combined, std::cout);
   if (!options.compare.empty()) print_comparison(combined, baseline, options.compare, std::cout);

@@ -1,10 +1,10 @@
 #include "app/config_kinds.hpp"
 
-#include "control/controller_factory.hpp"
-#include "harness/simulation_runner.hpp"
-#include "harness/suite.hpp"
+#include "batch/suite.hpp"
+#include "hosting/controller_factory.hpp"
 #include "robot/robot_config.hpp"
 #include "robot/robot_model.hpp"
+#include "runner/simulation_runner.hpp"
 #include "sensors/imu.hpp"
 #include "sensors/lidar_config.hpp"
 #include "sensors/map_source.hpp"
@@ -27,7 +27,7 @@ std::function<void(const core::ConfigNode&)> reading(Reader reader) {
 // as the physics runner would read it (its terrain and robot files loaded), so a bad value at
 // any grid point, or a file that cannot be read, is found now. Every failing trial is reported.
 void check_suite_file(const std::filesystem::path& file) {
-  const harness::SuiteSpec suite = harness::read_suite_file(file);
+  const batch::SuiteSpec suite = batch::read_suite_file(file);
   const std::filesystem::path suite_dir = std::filesystem::absolute(suite.file).parent_path();
   core::Diagnostics problems;
   const auto report = [&](const std::string& message) {
@@ -36,26 +36,25 @@ void check_suite_file(const std::filesystem::path& file) {
     d.message = message;
     problems.add(d);
   };
-  const uint64_t trials = harness::count_trials(suite, {});
-  if (trials > harness::kMaxTrialsPerRun) {
+  const uint64_t trials = batch::count_trials(suite, {});
+  if (trials > batch::kMaxTrialsPerRun) {
     report("the suite holds " + std::to_string(trials) + " trials; one run holds at most " +
-           std::to_string(harness::kMaxTrialsPerRun) +
+           std::to_string(batch::kMaxTrialsPerRun) +
            ", so `run` refuses it whole (run it with --trials N, --filter or --shard)");
   }
   for (size_t s = 0; s < suite.scenarios.size(); ++s) {
-    const harness::ScenarioSpec& scenario = suite.scenarios[s];
+    const batch::ScenarioSpec& scenario = suite.scenarios[s];
     // A run refuses more trials than this, so a grid this large cannot be run whole either.
-    if (scenario.grid_points > harness::kMaxTrialsPerRun) {
+    if (scenario.grid_points > batch::kMaxTrialsPerRun) {
       report("scenario '" + scenario.name + "' has " + std::to_string(scenario.grid_points) +
-             " grid points; one run holds at most " + std::to_string(harness::kMaxTrialsPerRun) +
+             " grid points; one run holds at most " + std::to_string(batch::kMaxTrialsPerRun) +
              " trials, so use fewer grid values (its grid points were not checked)");
       continue;
     }
     for (uint64_t index = 0; index < scenario.grid_points; ++index) {
       try {
-        harness::check_trial_setup(
-            harness::make_trial(suite, {s, index, harness::trial_id(scenario.name, index)}),
-            suite_dir);
+        runner::check_trial_setup(
+            batch::make_trial(suite, {s, index, batch::trial_id(scenario.name, index)}), suite_dir);
       } catch (const core::ConfigError& e) {
         for (const core::Diagnostic& d : e.diagnostics().kept()) problems.add(d);
       } catch (const core::InputError& e) {
@@ -79,7 +78,7 @@ const std::vector<ConfigKind>& config_kinds() {
        "assets/crawler/robot.yaml", reading(robot::read_robot_config),
        [](const std::filesystem::path& file) { robot::load_robot(file); }},
       {"controller", "a flipper controller and its parameters",
-       "configs/controllers/kanazawa2025.yaml", reading(control::read_controller_config), nullptr},
+       "configs/controllers/kanazawa2025.yaml", reading(hosting::read_controller_config), nullptr},
       {"lidar", "a LiDAR: preset, channels, range, noise, dropout", "configs/sensors/os0-64.yaml",
        reading(sensors::read_lidar_config), nullptr},
       {"imu", "an IMU: noise and bias", "configs/sensors/imu.yaml",

@@ -3,8 +3,8 @@
 #include <iostream>
 #include <memory>
 
-#include "harness/history.hpp"
-#include "harness/run.hpp"
+#include "analysis/history.hpp"
+#include "study/run.hpp"
 
 namespace crawlbench::app {
 
@@ -23,10 +23,10 @@ void add_merge_command(CLI::App& app, CommandResult& result) {
                       "run --db does for a run in one piece");
   command->callback([=, &result]() {
     std::vector<std::filesystem::path> dirs(inputs->begin(), inputs->end());
-    const size_t n = harness::merge_results(dirs, *output, std::cout, std::cerr);
+    const size_t n = study::merge_results(dirs, *output, std::cout, std::cerr);
     std::cerr << "merged " << n << " trials into " << *output << "\n";
     if (!db->empty()) {
-      harness::History history(*db);
+      analysis::History history(*db);
       const int64_t run_id = history.append_run(*output);
       std::cerr << "history: run " << run_id << " in " << *db << "\n";
     }

@@ -4,12 +4,12 @@
 #include <iostream>
 #include <memory>
 
-#include "harness/history.hpp"
-#include "harness/map_dump.hpp"
-#include "harness/run.hpp"
-#include "harness/simulation_runner.hpp"
+#include "analysis/history.hpp"
+#include "runner/map_dump.hpp"
+#include "runner/simulation_runner.hpp"
+#include "study/run.hpp"
 #ifdef CRAWLBENCH_HAVE_MPI
-#include "harness/mpi_run.hpp"
+#include "distributed/mpi_run.hpp"
 #endif
 
 namespace crawlbench::app {
@@ -26,18 +26,18 @@ extern "C" void on_sigint(int) {
 
 }  // namespace
 
-harness::RunnerFactory default_runner_factory() { return harness::simulation_runner_factory(); }
+batch::RunnerFactory default_runner_factory() { return runner::simulation_runner_factory(); }
 
 void add_run_command(CLI::App& app, CommandResult& result) {
   add_run_command(app, result, default_runner_factory());
 }
 
-void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactory factory) {
+void add_run_command(CLI::App& app, CommandResult& result, batch::RunnerFactory factory) {
   CLI::App* command = app.add_subcommand(
       "run",
       "Run a suite's trials in parallel and write trials.jsonl, trials.csv, summary.json, "
       "summary.md and the suite as run into the output folder; print the summary table");
-  auto options = std::make_shared<harness::RunOptions>();
+  auto options = std::make_shared<study::RunOptions>();
   auto suite = std::make_shared<std::string>();
   auto output = std::make_shared<std::string>();
   auto shard = std::make_shared<std::string>();
@@ -93,51 +93,51 @@ void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactor
                       "Append the finished run (metadata, per-scenario summary, trials) to "
                       "this SQLite history (created if needed)");
   command->callback([=, &result]() {
-    harness::RunOptions o = *options;
+    study::RunOptions o = *options;
     o.suite_file = *suite;
     o.output_dir = *output;
     if (*trials > 0) o.selection.trials = static_cast<uint64_t>(*trials);
     if (!shard->empty()) {
-      std::tie(o.selection.shard_index, o.selection.shard_count) = harness::parse_shard(*shard);
+      std::tie(o.selection.shard_index, o.selection.shard_count) = batch::parse_shard(*shard);
     }
-    o.record = harness::record_mode_from_string(*record);
+    o.record = study::record_mode_from_string(*record);
     if (*wall >= 0) o.wall_time_limit_s = *wall;
     for (const auto& d : *terrain_dirs) o.terrain_dirs.emplace_back(d);
-    if (*quiet) o.progress = harness::ProgressMode::kQuiet;
+    if (*quiet) o.progress = study::ProgressMode::kQuiet;
     o.command_line = "crawlbench run " + *suite;
-    harness::RunnerFactory run_factory = factory;
-    std::shared_ptr<harness::MapDumper> dumper;
+    batch::RunnerFactory run_factory = factory;
+    std::shared_ptr<runner::MapDumper> dumper;
     if (!dump_maps->empty()) {
       if (*mpi) {
         throw core::InputError(
             "--dump-maps runs in one process, not under --mpi: re-run the trials of interest "
             "with --trial or --filter");
       }
-      const std::vector<double> times = harness::parse_dump_times(*dump_maps);
+      const std::vector<double> times = runner::parse_dump_times(*dump_maps);
       if (o.output_dir.empty() && !o.list) {
-        harness::SuiteReadOptions read_options;
+        batch::SuiteReadOptions read_options;
         read_options.terrain_dirs = o.terrain_dirs;
         o.output_dir =
-            harness::default_output_dir(harness::read_suite_file(o.suite_file, read_options).name);
+            study::default_output_dir(batch::read_suite_file(o.suite_file, read_options).name);
       }
-      dumper = std::make_shared<harness::MapDumper>(o.output_dir, times);
+      dumper = std::make_shared<runner::MapDumper>(o.output_dir, times);
       // The dump needs the physics runner's ticks, whatever runner the command was given.
-      run_factory = harness::simulation_runner_factory(harness::map_dump_observer(dumper));
+      run_factory = runner::simulation_runner_factory(runner::map_dump_observer(dumper));
     }
     g_interrupted.store(false);
     auto previous = std::signal(SIGINT, on_sigint);
-    harness::RunReport report;
+    study::RunReport report;
     try {
       if (*mpi) {
 #ifdef CRAWLBENCH_HAVE_MPI
-        report = harness::run_suite_mpi(o, run_factory, std::cout, std::cerr, &g_interrupted);
+        report = distributed::run_suite_mpi(o, run_factory, std::cout, std::cerr, &g_interrupted);
 #else
         throw core::InputError(
             "--mpi: this crawlbench was built without MPI (configure with "
             "MPI installed and -DCRAWLBENCH_WITH_MPI=ON)");
 #endif
       } else {
-        report = harness::run_suite(o, run_factory, std::cout, std::cerr, &g_interrupted);
+        report = study::run_suite(o, run_factory, std::cout, std::cerr, &g_interrupted);
       }
     } catch (...) {
       std::signal(SIGINT, previous);
@@ -150,7 +150,7 @@ void add_run_command(CLI::App& app, CommandResult& result, harness::RunnerFactor
     }
     // Under --mpi only rank 0 has an output folder: the other ranks' reports leave it empty.
     if (!db->empty() && !o.list && report.exit_code == 0 && !report.output_dir.empty()) {
-      harness::History history(*db);
+      analysis::History history(*db);
       const int64_t run_id = history.append_run(report.output_dir);
       std::cerr << "history: run " << run_id << " in " << *db << "\n";
     }

@@ -5,6 +5,7 @@
 #include "core/text.hpp"
 
 namespace crawlbench::app {
+
 namespace {
 
 // Checks one file; prints its problems to stderr. Returns whether it is valid.

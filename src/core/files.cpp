@@ -6,8 +6,13 @@
 
 #include <cerrno>
 #include <cstring>
+#include <vector>
 
 #include "core/error.hpp"
+
+#ifndef CRAWLBENCH_INSTALL_DATADIR
+#define CRAWLBENCH_INSTALL_DATADIR ""
+#endif
 
 namespace crawlbench::core {
 namespace fs = std::filesystem;
@@ -82,6 +87,26 @@ FolderLock::FolderLock(const fs::path& folder, const std::string& purpose) {
 
 FolderLock::~FolderLock() {
   if (fd_ >= 0) ::close(fd_);
+}
+
+fs::path resolve_data_path(const fs::path& path, const fs::path& suite_dir) {
+  if (path.is_absolute()) {
+    if (fs::exists(path)) return path;
+    throw FileError(path.string() + ": no such file");
+  }
+  std::vector<fs::path> tried;
+  for (fs::path dir = fs::absolute(suite_dir);; dir = dir.parent_path()) {
+    tried.push_back(dir / path);
+    if (fs::exists(tried.back())) return tried.back();
+    if (dir == dir.parent_path()) break;
+  }
+  if (std::string(CRAWLBENCH_INSTALL_DATADIR).size() > 0) {
+    tried.push_back(fs::path(CRAWLBENCH_INSTALL_DATADIR) / path);
+    if (fs::exists(tried.back())) return tried.back();
+  }
+  throw FileError(path.string() + ": not found relative to " + suite_dir.string() +
+                  ", its parent folders or the installed data (" + std::to_string(tried.size()) +
+                  " places)");
 }
 
 }  // namespace crawlbench::core

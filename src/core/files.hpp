@@ -1,11 +1,17 @@
 #pragma once
-/// Writing results so that a crash, a kill or a full disk never leaves a torn file, and one
-/// writer per results folder.
+/// Files: finding the data a suite names, writing results so that a crash, a kill or a full
+/// disk never leaves a torn file, and one writer per results folder.
 
 #include <filesystem>
 #include <string>
 
 namespace crawlbench::core {
+
+/// Finds a data file named in a suite: absolute; else relative to `suite_dir` or one of its
+/// ancestors (so `assets/crawler/robot.yaml` works from `configs/suites/`); else under the
+/// installed data folder. Throws core::FileError listing where it looked.
+std::filesystem::path resolve_data_path(const std::filesystem::path& path,
+                                        const std::filesystem::path& suite_dir);
 
 /// Writes `content` to `file` through a temporary file in the same folder and a rename, so a
 /// reader (or a process killed mid-write, even by SIGKILL) sees the old file or the new one,

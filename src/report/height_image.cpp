@@ -35,14 +35,14 @@ Rgb mode_colour(const std::string& mode) {
   return kPalette[h % kPalette.size()];
 }
 
-TopDownView view_around(const std::vector<harness::TrajectoryRow>& path, double course_length_m,
+TopDownView view_around(const std::vector<batch::TrajectoryRow>& path, double course_length_m,
                         double course_half_width_m, double margin_m, int max_pixels) {
   // Along x the whole course; across y the path with the margin, and the course only as far
   // as 1.5 m from the centre line: a wide course would otherwise make a tall, empty picture.
   double lo_x = 0.0, hi_x = std::max(course_length_m, 0.5);
   const double half_y = std::min(std::max(course_half_width_m, 0.5), 1.5);
   double lo_y = -half_y, hi_y = half_y;
-  for (const harness::TrajectoryRow& r : path) {
+  for (const batch::TrajectoryRow& r : path) {
     lo_x = std::min(lo_x, r.p_WR.x());
     hi_x = std::max(hi_x, r.p_WR.x());
     lo_y = std::min(lo_y, r.p_WR.y() - margin_m);
@@ -114,7 +114,7 @@ TopDownImage height_image(const terrain::HeightOracle& oracle, const TopDownView
   return out;
 }
 
-void draw_path(TopDownImage& picture, const std::vector<harness::TrajectoryRow>& path) {
+void draw_path(TopDownImage& picture, const std::vector<batch::TrajectoryRow>& path) {
   if (path.empty()) return;
   const double width = std::max(2.0, 0.03 / picture.view.cell_m);
   // A black edge first, then the mode colours on top.

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/metrics.hpp"
+#include "batch/metrics.hpp"
 #include "report/image.hpp"
 #include "terrain/height_oracle.hpp"
 
@@ -36,7 +36,7 @@ Rgb mode_colour(const std::string& mode);
 /// A view that holds the path with a margin of `margin_m` and the course along x (x in
 /// [0, course_length]) and across y up to 1.5 m from the centre line, at most `max_pixels`
 /// wide or high.
-TopDownView view_around(const std::vector<harness::TrajectoryRow>& path, double course_length_m,
+TopDownView view_around(const std::vector<batch::TrajectoryRow>& path, double course_length_m,
                         double course_half_width_m, double margin_m = 1.0, int max_pixels = 900);
 
 /// Heights colour-mapped (blue low, yellow high) and shaded by their slope, with a faint line
@@ -45,6 +45,6 @@ TopDownImage height_image(const terrain::HeightOracle& oracle, const TopDownView
 
 /// Draws the path of the robot origin (a black-edged line coloured by mode), a green disc at
 /// the start and a red one at the end.
-void draw_path(TopDownImage& picture, const std::vector<harness::TrajectoryRow>& path);
+void draw_path(TopDownImage& picture, const std::vector<batch::TrajectoryRow>& path);
 
 }  // namespace crawlbench::report

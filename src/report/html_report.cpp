@@ -11,11 +11,11 @@
 #include <set>
 #include <sstream>
 
+#include "batch/records.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/frames.hpp"
 #include "core/text.hpp"
-#include "harness/records.hpp"
 #include "report/height_image.hpp"
 #include "report/pictures.hpp"
 #include "report/process.hpp"
@@ -25,6 +25,7 @@
 #endif
 
 namespace crawlbench::report {
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -208,7 +209,7 @@ std::string trial_pictures(const ResultsFolder& results, const std::string& tria
       for (double t : moments) {
         const RgbImage image = perspective_picture(renderer, trial, t, CameraMode::kFollow,
                                                    options.picture_width, options.picture_height);
-        const harness::TrajectoryRow row = state_at(trial.trajectory, t);
+        const batch::TrajectoryRow row = state_at(trial.trajectory, t);
         std::ostringstream c;
         c << trial_id << " at " << time_label(t) << ": pitch " << std::fixed << std::setprecision(1)
           << core::rad_to_deg(row.pitch_rad) << "°, roll " << core::rad_to_deg(row.roll_rad)
@@ -363,7 +364,7 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
     h << "<p class=\"warn\">summary.json is missing: run crawlbench run to the end, or merge.</p>";
   }
 
-  // Controller compute (src/harness/README.md, "Controller compute").
+  // Controller compute (src/batch/README.md, "Controller compute").
   if (at(overall, {"compute", "trials"}).is_number() &&
       at(overall, {"compute", "trials"}).get<double>() > 0) {
     h << "<h3>Controller compute</h3>\n<p>CPU time per control tick, µs: the median over "
@@ -456,7 +457,7 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
     } else {
       h << "<p>Replay: <code>crawlbench replay " << core::escape_xml(results.dir().string())
         << " --trial '" << core::escape_xml(id) << "' --video "
-        << core::escape_xml(fs::path(harness::trajectory_file_name(id)).stem().string())
+        << core::escape_xml(fs::path(batch::trajectory_file_name(id)).stem().string())
         << ".mp4</code></p>\n";
     }
     if (trajectory_plots.count(id)) {

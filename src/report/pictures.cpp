@@ -10,14 +10,14 @@
 
 namespace crawlbench::report {
 
-double path_heading(const std::vector<harness::TrajectoryRow>& trajectory) {
+double path_heading(const std::vector<batch::TrajectoryRow>& trajectory) {
   if (trajectory.size() < 2) return trajectory.empty() ? 0.0 : trajectory.front().yaw_rad;
   const core::Vec3 d = trajectory.back().p_WR - trajectory.front().p_WR;
   if (std::hypot(d.x(), d.y()) < 0.1) return trajectory.front().yaw_rad;
   return std::atan2(d.y(), d.x());
 }
 
-Camera follow_camera(const harness::TrajectoryRow& row, double heading_rad) {
+Camera follow_camera(const batch::TrajectoryRow& row, double heading_rad) {
   // Fixed in direction (not turning with the robot's yaw), so the terrain's motion is seen.
   const core::Vec3 ahead(std::cos(heading_rad), std::sin(heading_rad), 0.0);
   const core::Vec3 target = row.p_WR + 0.15 * ahead + core::Vec3(0.0, 0.0, 0.05);
@@ -26,9 +26,9 @@ Camera follow_camera(const harness::TrajectoryRow& row, double heading_rad) {
 
 TopDownImage top_down_picture(const RecordedTrial& trial, int max_pixels) {
   const terrain::HeightOracle oracle(trial.terrain);
-  std::vector<harness::TrajectoryRow> path = trial.trajectory;
+  std::vector<batch::TrajectoryRow> path = trial.trajectory;
   if (path.empty()) {
-    harness::TrajectoryRow start;
+    batch::TrajectoryRow start;
     start.p_WR = core::Vec3(trial.trial.start.x_m, trial.trial.start.y_m, 0.0);
     path.push_back(start);
   }
@@ -39,7 +39,7 @@ TopDownImage top_down_picture(const RecordedTrial& trial, int max_pixels) {
   return picture;
 }
 
-std::vector<double> chosen_moments(const std::vector<harness::TrajectoryRow>& trajectory) {
+std::vector<double> chosen_moments(const std::vector<batch::TrajectoryRow>& trajectory) {
   if (trajectory.empty()) return {};
   size_t peak = 0;
   for (size_t i = 0; i < trajectory.size(); ++i) {
@@ -57,7 +57,7 @@ std::vector<double> chosen_moments(const std::vector<harness::TrajectoryRow>& tr
 
 RgbImage perspective_picture(SceneRenderer& renderer, const RecordedTrial& trial, double t_s,
                              CameraMode mode, int width, int height, int supersample) {
-  const harness::TrajectoryRow row = state_at(trial.trajectory, t_s);
+  const batch::TrajectoryRow row = state_at(trial.trajectory, t_s);
   Camera camera;
   if (mode == CameraMode::kFollow) {
     camera = follow_camera(row, path_heading(trial.trajectory));

@@ -23,18 +23,18 @@ enum class CameraMode {
 
 /// The main direction of a trajectory in W, rad: start to end (the first yaw if it hardly
 /// moved).
-double path_heading(const std::vector<harness::TrajectoryRow>& trajectory);
+double path_heading(const std::vector<batch::TrajectoryRow>& trajectory);
 
 /// A camera following the robot at a recorded row (see CameraMode::kFollow): 55 deg round
 /// from straight behind (along `heading_rad`) towards the right, 22 deg above.
-Camera follow_camera(const harness::TrajectoryRow& row, double heading_rad);
+Camera follow_camera(const batch::TrajectoryRow& row, double heading_rad);
 
 /// The top-down height image of the trial's terrain with its path (if recorded) drawn on it.
 TopDownImage top_down_picture(const RecordedTrial& trial, int max_pixels = 900);
 
 /// Moments worth a picture, s: the start, the moment of the largest |pitch| and the end (fewer
 /// if they coincide). Empty without a trajectory.
-std::vector<double> chosen_moments(const std::vector<harness::TrajectoryRow>& trajectory);
+std::vector<double> chosen_moments(const std::vector<batch::TrajectoryRow>& trajectory);
 
 /// One render of the robot at time t_s of its trajectory (which must not be empty).
 RgbImage perspective_picture(SceneRenderer& renderer, const RecordedTrial& trial, double t_s,

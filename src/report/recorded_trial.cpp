@@ -5,14 +5,15 @@
 #include <fstream>
 #include <sstream>
 
+#include "batch/distributions.hpp"
+#include "batch/records.hpp"
+#include "batch/run_context.hpp"
 #include "core/config_reader.hpp"
 #include "core/error.hpp"
+#include "core/files.hpp"
 #include "core/rng.hpp"
 #include "core/robot_part.hpp"
-#include "harness/distributions.hpp"
-#include "harness/records.hpp"
-#include "harness/run.hpp"
-#include "harness/simulation_runner.hpp"
+#include "robot/robot_config.hpp"
 #include "terrain/terrain_spec.hpp"
 
 #ifndef CRAWLBENCH_SOURCE_TREE
@@ -53,7 +54,7 @@ std::vector<std::string> split_csv(const std::string& line) {
 
 // An older or partial results folder may lack run.json or summary.json: the report says less.
 json read_json_if_exists(const fs::path& file) {
-  return fs::exists(file) ? harness::read_json_file(file) : json::object();
+  return fs::exists(file) ? batch::read_json_file(file) : json::object();
 }
 
 }  // namespace
@@ -114,7 +115,7 @@ class CsvReader {
 
 }  // namespace
 
-std::vector<harness::TrajectoryRow> read_trajectory_csv(const fs::path& file) {
+std::vector<batch::TrajectoryRow> read_trajectory_csv(const fs::path& file) {
   CsvReader csv(file, "trajectory");
   const size_t c_time = csv.column("time_s");
   const size_t c_pos[3] = {csv.column("x_m"), csv.column("y_m"), csv.column("z_m")};
@@ -125,9 +126,9 @@ std::vector<harness::TrajectoryRow> read_trajectory_csv(const fs::path& file) {
     c_target[f] = csv.column(std::string("target_") + core::kFlipperNames[f] + "_rad");
   }
   const size_t c_mode = csv.column("mode");
-  std::vector<harness::TrajectoryRow> rows;
+  std::vector<batch::TrajectoryRow> rows;
   while (csv.next()) {
-    harness::TrajectoryRow r;
+    batch::TrajectoryRow r;
     r.time_s = csv.number(c_time);
     r.p_WR = core::Vec3(csv.number(c_pos[0]), csv.number(c_pos[1]), csv.number(c_pos[2]));
     r.roll_rad = csv.number(c_rpy[0]);
@@ -178,19 +179,19 @@ std::vector<core::Pose> debris_poses_at(const terrain::TerrainMesh& terrain,
   return X_WP;
 }
 
-harness::TrajectoryRow state_at(const std::vector<harness::TrajectoryRow>& rows, double t_s) {
+batch::TrajectoryRow state_at(const std::vector<batch::TrajectoryRow>& rows, double t_s) {
   if (rows.empty()) throw std::invalid_argument("state_at: empty trajectory");
   if (t_s <= rows.front().time_s) return rows.front();
   if (t_s >= rows.back().time_s) return rows.back();
   const auto upper =
       std::upper_bound(rows.begin(), rows.end(), t_s,
-                       [](double t, const harness::TrajectoryRow& r) { return t < r.time_s; });
-  const harness::TrajectoryRow& b = *upper;
-  const harness::TrajectoryRow& a = *(upper - 1);
+                       [](double t, const batch::TrajectoryRow& r) { return t < r.time_s; });
+  const batch::TrajectoryRow& b = *upper;
+  const batch::TrajectoryRow& a = *(upper - 1);
   const double span = b.time_s - a.time_s;
   const double u = span > 0 ? (t_s - a.time_s) / span : 0.0;
   auto mix = [u](double x, double y) { return x + u * (y - x); };
-  harness::TrajectoryRow r = a;
+  batch::TrajectoryRow r = a;
   r.time_s = t_s;
   r.p_WR = a.p_WR + u * (b.p_WR - a.p_WR);
   r.roll_rad = a.roll_rad + u * core::wrap_angle(b.roll_rad - a.roll_rad);
@@ -203,12 +204,12 @@ harness::TrajectoryRow state_at(const std::vector<harness::TrajectoryRow>& rows,
   return r;
 }
 
-core::Pose robot_pose_W(const harness::TrajectoryRow& row) {
+core::Pose robot_pose_W(const batch::TrajectoryRow& row) {
   return core::make_pose(row.p_WR, row.roll_rad, row.pitch_rad, row.yaw_rad);
 }
 
 std::vector<core::Pose> link_poses_W(const robot::RobotModel& model,
-                                     const harness::TrajectoryRow& row) {
+                                     const batch::TrajectoryRow& row) {
   std::vector<double> q(model.joints.size(), 0.0);
   for (int f = 0; f < 4; ++f) {
     const int joint = model.flipper_joints[f];
@@ -226,8 +227,8 @@ ResultsFolder::ResultsFolder(fs::path dir) : dir_(std::move(dir)) {
     throw core::FileError(dir_.string() + " is not a results folder of crawlbench run (no " +
                           "trials.jsonl)");
   }
-  records_ = harness::read_records(records_file);
-  context_ = fs::exists(dir_ / "run.json") ? harness::read_run_context(dir_) : json::object();
+  records_ = batch::read_records(records_file);
+  context_ = fs::exists(dir_ / "run.json") ? batch::read_run_context(dir_) : json::object();
   summary_ = read_json_if_exists(dir_ / "summary.json");
 }
 
@@ -239,12 +240,12 @@ const json* ResultsFolder::record(const std::string& trial_id) const {
 }
 
 std::optional<fs::path> ResultsFolder::trajectory_file(const std::string& trial_id) const {
-  const fs::path file = dir_ / "trajectories" / harness::trajectory_file_name(trial_id);
+  const fs::path file = dir_ / "trajectories" / batch::trajectory_file_name(trial_id);
   if (fs::exists(file)) return file;
   return std::nullopt;
 }
 
-const harness::SuiteSpec& ResultsFolder::suite() const {
+const batch::SuiteSpec& ResultsFolder::suite() const {
   if (suite_) return *suite_;
   // suite.yaml holds the suite as run: per scenario its name, trials, terrain_name and the
   // merged trial document (distributions still in it). That is what make_trial needs; the
@@ -260,13 +261,13 @@ const harness::SuiteSpec& ResultsFolder::suite() const {
   } catch (const YAML::Exception& e) {
     throw core::FileError(file.string() + ": not readable YAML: " + e.what());
   }
-  harness::SuiteSpec spec;
+  batch::SuiteSpec spec;
   spec.file = file;
   try {
     spec.name = root["name"].as<std::string>("");
     spec.seed = root["seed"].as<uint64_t>(0);
     for (const YAML::Node& s : root["scenarios"]) {
-      harness::ScenarioSpec scenario;
+      batch::ScenarioSpec scenario;
       scenario.name = s["name"].as<std::string>("");
       scenario.trials = s["trials"].as<uint64_t>(1);
       scenario.terrain_name = s["terrain_name"].as<std::string>("");
@@ -275,9 +276,9 @@ const harness::SuiteSpec& ResultsFolder::suite() const {
                               "' has no trial_document (written by another crawlbench version?)");
       }
       scenario.document = s["trial_document"];
-      scenario.document_yaml = harness::emit_yaml(scenario.document);
-      scenario.grid_axes = harness::find_grid_axes(scenario.document);
-      scenario.grid_points = harness::grid_point_count(scenario.grid_axes);
+      scenario.document_yaml = batch::emit_yaml(scenario.document);
+      scenario.grid_axes = batch::find_grid_axes(scenario.document);
+      scenario.grid_points = batch::grid_point_count(scenario.grid_axes);
       spec.scenarios.push_back(std::move(scenario));
     }
   } catch (const YAML::Exception& e) {
@@ -298,7 +299,7 @@ std::shared_ptr<const robot::RobotModel> ResultsFolder::robot_model(const std::s
   fs::path resolved;
   for (size_t i = 0; i < bases.size() && resolved.empty(); ++i) {
     try {
-      resolved = harness::resolve_data_path(file, bases[i]);
+      resolved = core::resolve_data_path(file, bases[i]);
     } catch (const core::FileError&) {
       if (i + 1 == bases.size()) throw;
     }
@@ -313,16 +314,16 @@ std::shared_ptr<const robot::RobotModel> ResultsFolder::robot_model(const std::s
 
 RecordedTrial ResultsFolder::load(const std::string& trial_id, bool require_trajectory) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  const harness::SuiteSpec& spec = suite();
-  harness::TrialSelection selection;
+  const batch::SuiteSpec& spec = suite();
+  batch::TrialSelection selection;
   selection.trial_id = trial_id;
-  const std::vector<harness::TrialRef> refs = harness::expand_trials(spec, selection);
+  const std::vector<batch::TrialRef> refs = batch::expand_trials(spec, selection);
   if (refs.size() != 1) {
     throw core::InputError("no trial '" + trial_id + "' in " + (dir_ / "suite.yaml").string() +
                            " (ids are SCENARIO#INDEX)");
   }
   RecordedTrial out;
-  out.trial = harness::make_trial(spec, refs.front());
+  out.trial = batch::make_trial(spec, refs.front());
   if (const json* r = record(trial_id)) {
     out.record = *r;
     // The record names the hash of the resolved trial document that was run: a different
@@ -334,11 +335,11 @@ RecordedTrial ResultsFolder::load(const std::string& trial_id, bool require_traj
                              out.trial.scenario_hash + ", record " + hash + ")");
     }
   }
-  out.trajectory_file = dir_ / "trajectories" / harness::trajectory_file_name(trial_id);
+  out.trajectory_file = dir_ / "trajectories" / batch::trajectory_file_name(trial_id);
   if (fs::exists(out.trajectory_file)) {
     out.trajectory = read_trajectory_csv(out.trajectory_file);
   }
-  const fs::path debris_file = dir_ / "trajectories" / harness::debris_track_file_name(trial_id);
+  const fs::path debris_file = dir_ / "trajectories" / batch::debris_track_file_name(trial_id);
   if (fs::exists(debris_file)) out.debris_track = read_debris_track_csv(debris_file);
   if (require_trajectory && out.trajectory.empty()) {
     throw core::InputError("trial '" + trial_id + "' has no recorded trajectory (" +
@@ -348,7 +349,7 @@ RecordedTrial ResultsFolder::load(const std::string& trial_id, bool require_traj
   }
 
   // The terrain and robot blocks, read strictly as the runner reads them.
-  auto document = harness::load_trial_document(out.trial);
+  auto document = batch::load_trial_document(out.trial);
   const core::ConfigNode root = document->root();
   for (const auto& entry : root.yaml()) {
     const std::string key = entry.first.as<std::string>();
@@ -356,7 +357,7 @@ RecordedTrial ResultsFolder::load(const std::string& trial_id, bool require_traj
   }
   terrain::TerrainSpec terrain_spec;
   if (root.require("terrain")) terrain_spec = terrain::read_terrain_spec(root.child("terrain"));
-  std::string robot_file = harness::RobotChoice{}.file.string();
+  std::string robot_file = std::string(robot::kDefaultRobotFile);
   const core::ConfigNode robot_node = root.child("robot");
   if (robot_node.is_scalar()) {
     robot_file = robot_node.as_string().value_or(robot_file);

@@ -14,25 +14,25 @@
 #include <string>
 #include <vector>
 
-#include "harness/metrics.hpp"
-#include "harness/suite.hpp"
-#include "harness/trial.hpp"
+#include "batch/metrics.hpp"
+#include "batch/suite.hpp"
+#include "batch/trial.hpp"
 #include "robot/robot_model.hpp"
 #include "terrain/terrain_mesh.hpp"
 
 namespace crawlbench::report {
 
 /// Reads a trajectory CSV written by `crawlbench run --record` (columns in
-/// src/harness/README.md, "Trajectory columns"; found by header name). Throws core::FileError.
-std::vector<harness::TrajectoryRow> read_trajectory_csv(const std::filesystem::path& file);
+/// src/study/README.md, "Trajectory columns"; found by header name). Throws core::FileError.
+std::vector<batch::TrajectoryRow> read_trajectory_csv(const std::filesystem::path& file);
 
 /// A loose piece's pose from time_s on (a row of trajectories/<trial>.debris.csv).
 struct DebrisMove {
   double time_s = 0.0;
-  harness::DebrisPose pose;
+  batch::DebrisPose pose;
 };
 
-/// Reads the debris track written beside a trajectory (harness::debris_track_csv), in time
+/// Reads the debris track written beside a trajectory (batch::debris_track_csv), in time
 /// order. Throws core::FileError.
 std::vector<DebrisMove> read_debris_track_csv(const std::filesystem::path& file);
 
@@ -44,27 +44,27 @@ std::vector<core::Pose> debris_poses_at(const terrain::TerrainMesh& terrain,
 /// The recorded state at time t (s): positions, angles and flipper angles interpolated linearly
 /// between the neighbouring rows (yaw the short way round), the mode of the earlier row; t is
 /// clamped to the recorded span. `rows` must be non-empty and sorted by time.
-harness::TrajectoryRow state_at(const std::vector<harness::TrajectoryRow>& rows, double t_s);
+batch::TrajectoryRow state_at(const std::vector<batch::TrajectoryRow>& rows, double t_s);
 
 /// Pose of R (the root link) in W of a recorded row: position and Rz(yaw) Ry(pitch) Rx(roll).
-core::Pose robot_pose_W(const harness::TrajectoryRow& row);
+core::Pose robot_pose_W(const batch::TrajectoryRow& row);
 /// Pose of every link in W (as in RobotModel::links) at a recorded row: X_WR of the row times
 /// the link poses of the model with the flippers at the recorded angles (other joints at 0).
 std::vector<core::Pose> link_poses_W(const robot::RobotModel& model,
-                                     const harness::TrajectoryRow& row);
+                                     const batch::TrajectoryRow& row);
 
 /// One trial of a results folder, ready to draw.
 struct RecordedTrial {
-  harness::Trial trial;          ///< resolved from suite.yaml, as it was run
+  batch::Trial trial;            ///< resolved from suite.yaml, as it was run
   nlohmann::json record;         ///< its line of trials.jsonl (null if absent)
   terrain::TerrainMesh terrain;  ///< regenerated: Rng(seed).stream("terrain")
   std::shared_ptr<const robot::RobotModel> robot;
-  std::vector<harness::TrajectoryRow> trajectory;  ///< empty when none was recorded
-  std::filesystem::path trajectory_file;           ///< where it is (or would be)
+  std::vector<batch::TrajectoryRow> trajectory;  ///< empty when none was recorded
+  std::filesystem::path trajectory_file;         ///< where it is (or would be)
   std::vector<DebrisMove> debris_track;  ///< loose pieces' moves; empty if none moved or recorded
 };
 
-/// A results folder (see src/harness/README.md, "Output folder").
+/// A results folder (see src/study/README.md, "Output folder").
 class ResultsFolder {
  public:
   /// Reads run.json (optional) and trials.jsonl (required). Throws core::FileError.
@@ -89,7 +89,7 @@ class ResultsFolder {
   RecordedTrial load(const std::string& trial_id, bool require_trajectory) const;
 
  private:
-  const harness::SuiteSpec& suite() const;
+  const batch::SuiteSpec& suite() const;
   std::shared_ptr<const robot::RobotModel> robot_model(const std::string& file) const;
 
   std::filesystem::path dir_;
@@ -97,7 +97,7 @@ class ResultsFolder {
   nlohmann::json summary_;
   std::vector<nlohmann::json> records_;
   mutable std::mutex mutex_;  // guards the lazily read suite and models
-  mutable std::optional<harness::SuiteSpec> suite_;
+  mutable std::optional<batch::SuiteSpec> suite_;
   mutable std::map<std::filesystem::path, std::shared_ptr<const robot::RobotModel>> models_;
 };
 

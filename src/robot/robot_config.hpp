@@ -12,6 +12,9 @@
 
 namespace crawlbench::robot {
 
+/// The robot a suite gets without a `robot:` block (data-path rules: core::resolve_data_path).
+inline constexpr const char* kDefaultRobotFile = "assets/crawler/robot.yaml";
+
 enum class Side { kLeft, kRight };
 enum class BeltKind { kMain, kFlipper };
 

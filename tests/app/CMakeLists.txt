@@ -9,7 +9,7 @@ if(CRAWLBENCH_BUILD_BENCHMARKS)
     DEPS nlohmann_json::nlohmann_json)
   add_dependencies(bench_command_test crawlbench crawlbench_bench_all)
 endif()
-if(TARGET crawlbench_mpi)
+if(TARGET crawlbench_distributed)
   target_compile_definitions(run_determinism_test PRIVATE CRAWLBENCH_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()
 # The gate on real physics: the paper's and the fixed controller on the 0.40 m step, 8 seeded

@@ -83,7 +83,7 @@ TEST(GateCommand, PaperControllerPassesFixedControllerIsASignificantRegression) 
 
   // junit.xml of the failing gate: valid against the JUnit schema, one failing testcase.
   const CommandRun schema = shell("xmllint --noout --schema " + std::string(CRAWLBENCH_SOURCE_DIR) +
-                                  "/tests/harness/junit.xsd " + fixed + "/junit.xml");
+                                  "/tests/analysis/junit.xsd " + fixed + "/junit.xml");
   EXPECT_EQ(schema.exit_code, 0) << schema.output;
   std::ifstream junit(fixed + "/junit.xml");
   std::stringstream junit_text;

@@ -2,7 +2,8 @@
 # and ratios measured in the same run; no speed target is ever asserted in a unit test.
 # `crawlbench_bench_all` builds them all; `crawlbench bench` runs them through the manifest.
 add_custom_target(crawlbench_bench_all)
-foreach(layer core terrain robot sim sensors perception control harness report app)
+foreach(layer core terrain robot sim sensors perception control hosting batch analysis study
+              runner distributed report app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -13,7 +13,7 @@
 namespace crawlbench::core {
 namespace {
 
-// The pattern of harness/scheduler.cpp: the caller writes the work, oneTBB's workers each take
+// The pattern of batch/scheduler.cpp: the caller writes the work, oneTBB's workers each take
 // a part and write their results, the caller reads them all afterwards. Under
 // `scripts/sanitize.sh thread` this test is what shows the hand-off is complete: without
 // ParallelHandOff (or with either half of it missing) TSan reports the caller's writes read by

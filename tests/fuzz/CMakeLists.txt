@@ -11,7 +11,8 @@ target_compile_definitions(crawlbench_fuzz_bodies PUBLIC
   CRAWLBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(crawlbench_fuzz_bodies
   PUBLIC crawlbench::core crawlbench::terrain crawlbench::robot crawlbench::sim
-         crawlbench::sensors crawlbench::control crawlbench::harness
+         crawlbench::sensors crawlbench::control crawlbench::hosting
+         crawlbench::batch crawlbench::analysis crawlbench::study
          nlohmann_json::nlohmann_json
   PRIVATE crawlbench_options)
 

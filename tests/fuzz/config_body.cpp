@@ -3,11 +3,11 @@
 #include <string_view>
 #include <vector>
 
-#include "control/controller_factory.hpp"
+#include "batch/suite.hpp"
 #include "core/config_reader.hpp"
 #include "core/error.hpp"
 #include "fuzz/fuzz_targets.hpp"
-#include "harness/suite.hpp"
+#include "hosting/controller_factory.hpp"
 #include "robot/robot_config.hpp"
 #include "sensors/imu.hpp"
 #include "sensors/lidar_config.hpp"
@@ -33,15 +33,15 @@ void read_kind(std::string_view text, Reader reader) {
 // terrains/), then the first trials of each scenario resolved, as a run would resolve them.
 // Only the first few: the fuzzer may write a suite of 10^9 trials.
 void read_suite(std::string_view text) {
-  harness::SuiteReadOptions options;
+  batch::SuiteReadOptions options;
   options.terrain_dirs.push_back(std::filesystem::path(CRAWLBENCH_SOURCE_DIR) / "terrains");
-  const harness::SuiteSpec suite =
-      harness::read_suite_string(std::string(text), "fuzz.yaml", scratch_directory(), options);
+  const batch::SuiteSpec suite =
+      batch::read_suite_string(std::string(text), "fuzz.yaml", scratch_directory(), options);
   for (size_t s = 0; s < suite.scenarios.size(); ++s) {
     const uint64_t first_trials = std::min<uint64_t>(suite.scenarios[s].trial_count(), 3);
     for (uint64_t index = 0; index < first_trials; ++index) {
-      const harness::TrialRef ref{s, index, harness::trial_id(suite.scenarios[s].name, index)};
-      (void)harness::make_trial(suite, ref);
+      const batch::TrialRef ref{s, index, batch::trial_id(suite.scenarios[s].name, index)};
+      (void)batch::make_trial(suite, ref);
     }
   }
 }
@@ -57,7 +57,7 @@ const std::vector<Kind>& kinds() {
       {"suite", read_suite},
       {"terrain", [](std::string_view t) { read_kind(t, terrain::read_terrain_spec); }},
       {"robot", [](std::string_view t) { read_kind(t, robot::read_robot_config); }},
-      {"controller", [](std::string_view t) { read_kind(t, control::read_controller_config); }},
+      {"controller", [](std::string_view t) { read_kind(t, hosting::read_controller_config); }},
       {"lidar", [](std::string_view t) { read_kind(t, sensors::read_lidar_config); }},
       {"imu", [](std::string_view t) { read_kind(t, sensors::read_imu_config); }},
       {"sensors", [](std::string_view t) { read_kind(t, sensors::read_sensors_config); }},

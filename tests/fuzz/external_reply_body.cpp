@@ -2,9 +2,9 @@
 #include <string>
 #include <string_view>
 
-#include "control/api_adapter.hpp"
-#include "control/external_controller.hpp"
 #include "fuzz/fuzz_targets.hpp"
+#include "hosting/api_adapter.hpp"
+#include "hosting/external_controller.hpp"
 
 namespace crawlbench::fuzz {
 
@@ -19,21 +19,21 @@ void external_reply_body(const uint8_t* data, size_t size) {
     const std::string line(input.substr(begin, end - begin));
     begin = end + 1;
     try {
-      (void)control::parse_hello_reply(line);
-    } catch (const control::ExternalReplyError& e) {
+      (void)hosting::parse_hello_reply(line);
+    } catch (const hosting::ExternalReplyError& e) {
       note_refusal(e);
     }
     try {
-      control::parse_ready_reply(line);
-    } catch (const control::ExternalReplyError& e) {
+      hosting::parse_ready_reply(line);
+    } catch (const hosting::ExternalReplyError& e) {
       note_refusal(e);
     }
     api::TickOutput out{};
     std::string mode;
     try {
-      control::parse_tick_reply(line, "tick at t = 0.000 s", out, mode);
-      control::check_output(out, "it");
-    } catch (const control::ControllerError& e) {  // ExternalReplyError or check_output's
+      hosting::parse_tick_reply(line, "tick at t = 0.000 s", out, mode);
+      hosting::check_output(out, "it");
+    } catch (const hosting::ControllerError& e) {  // ExternalReplyError or check_output's
       note_refusal(e);
     }
   }

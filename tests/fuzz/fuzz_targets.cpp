@@ -12,11 +12,11 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "analysis/aggregate.hpp"
+#include "analysis/gate.hpp"
+#include "batch/records.hpp"
+#include "batch/suite.hpp"
 #include "core/rng.hpp"
-#include "harness/aggregate.hpp"
-#include "harness/gate.hpp"
-#include "harness/records.hpp"
-#include "harness/suite.hpp"
 #include "terrain/library.hpp"
 #include "terrain/mesh_export.hpp"
 #include "terrain/terrain_spec.hpp"
@@ -147,42 +147,42 @@ std::vector<SeedInput> results_seeds(const fs::path& source) {
   for (const std::string& dir : test_data_dirs(source)) {
     add_files(seeds, source, dir, {".json", ".jsonl"});
   }
-  const harness::SuiteSpec suite = harness::read_suite_file(source / "configs/suites/default.yaml");
+  const batch::SuiteSpec suite = batch::read_suite_file(source / "configs/suites/default.yaml");
   std::vector<json> records;
-  const harness::Outcome outcomes[] = {harness::Outcome::kSuccess, harness::Outcome::kTippedOver,
-                                       harness::Outcome::kSuccess, harness::Outcome::kStuck};
+  const batch::Outcome outcomes[] = {batch::Outcome::kSuccess, batch::Outcome::kTippedOver,
+                                     batch::Outcome::kSuccess, batch::Outcome::kStuck};
   size_t n = 0;
   for (size_t s = 0; s < suite.scenarios.size() && s < 2; ++s) {
     for (uint64_t index = 0; index < 2; ++index, ++n) {
-      const harness::Trial trial =
-          harness::make_trial(suite, {s, index, harness::trial_id(suite.scenarios[s].name, index)});
-      harness::TrialResult result;
+      const batch::Trial trial =
+          batch::make_trial(suite, {s, index, batch::trial_id(suite.scenarios[s].name, index)});
+      batch::TrialResult result;
       result.outcome = outcomes[n % 4];
       result.metrics.sim_time_s = 10.0 + double(n);
       result.metrics.max_tilt_rad = 0.1 * double(n + 1);
       result.metrics.hull_collisions = int(n % 2);
       result.wall_time_s = 1.5;
-      records.push_back(harness::trial_record(trial, result));
+      records.push_back(batch::trial_record(trial, result));
     }
   }
-  records.push_back(harness::unresolved_trial_record(suite.name, suite.scenarios[0].name, 7, 7,
-                                                     "drawn values broke a rule"));
+  records.push_back(batch::unresolved_trial_record(suite.name, suite.scenarios[0].name, 7, 7,
+                                                   "drawn values broke a rule"));
   std::string lines;
-  for (const json& r : records) lines += harness::record_line(r);
+  for (const json& r : records) lines += batch::record_line(r);
   seeds.push_back({"trials.jsonl (configs/suites/default.yaml)", lines});
-  json summary = harness::summarize(records, {}, harness::StatisticsConfig{});
+  json summary = analysis::summarize(records, {}, batch::StatisticsConfig{});
   summary["context"] = {{"suite", suite.name}, {"suite_hash", suite.hash}};
   seeds.push_back({"summary.json (configs/suites/default.yaml)", summary.dump(2)});
-  const harness::GateRun run = harness::gate_run_from_records(summary["context"], records);
+  const analysis::GateRun run = analysis::gate_run_from_records(summary["context"], records);
   seeds.push_back(
-      {"baseline.json (configs/suites/default.yaml)", harness::baseline_json(run).dump(2)});
+      {"baseline.json (configs/suites/default.yaml)", analysis::baseline_json(run).dump(2)});
   return seeds;
 }
 
 // Every `{...}` code span of the protocol's description: the messages and replies it shows.
 std::vector<SeedInput> external_reply_seeds(const fs::path& source) {
   std::vector<SeedInput> seeds;
-  const std::string readme = read_file_bytes(source / "src/control/README.md");
+  const std::string readme = read_file_bytes(source / "src/hosting/README.md");
   size_t at = 0;
   for (;;) {
     const size_t begin = readme.find("`{", at);
@@ -194,7 +194,7 @@ std::vector<SeedInput> external_reply_seeds(const fs::path& source) {
     if (const size_t p = span.find("[lf,lb,rf,rb]"); p != std::string::npos) {
       span.replace(p, 13, "[0.1,-0.2,0.3,-0.4]");
     }
-    seeds.push_back({"src/control/README.md span " + std::to_string(seeds.size()), span});
+    seeds.push_back({"src/hosting/README.md span " + std::to_string(seeds.size()), span});
     at = end + 1;
   }
   return seeds;

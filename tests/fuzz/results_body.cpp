@@ -5,13 +5,13 @@
 #include <string_view>
 #include <vector>
 
+#include "analysis/aggregate.hpp"
+#include "analysis/gate.hpp"
+#include "batch/records.hpp"
+#include "batch/run_context.hpp"
+#include "batch/suite.hpp"
 #include "core/error.hpp"
 #include "fuzz/fuzz_targets.hpp"
-#include "harness/aggregate.hpp"
-#include "harness/gate.hpp"
-#include "harness/records.hpp"
-#include "harness/run.hpp"
-#include "harness/suite.hpp"
 
 namespace crawlbench::fuzz {
 namespace {
@@ -19,9 +19,9 @@ namespace {
 using nlohmann::json;
 
 // A gate with every kind of rule, so that each reads the run's numbers.
-harness::GateConfig every_rule() {
-  harness::GateConfig config;
-  harness::GateRule rule;
+batch::GateConfig every_rule() {
+  batch::GateConfig config;
+  batch::GateRule rule;
   rule.min_success_rate = 0.5;
   rule.min_success_lower_bound = 0.3;
   rule.max_p95_tilt_deg = 45.0;
@@ -32,26 +32,26 @@ harness::GateConfig every_rule() {
 }
 
 // The gate on `run`, with itself as the baseline, and its three reports.
-void gate_on(const harness::GateRun& run) {
-  const harness::GateReport report = harness::evaluate_gate(every_rule(), run, &run);
-  (void)harness::gate_text(report);
-  (void)harness::gate_markdown(report);
-  (void)harness::gate_json(report).dump(-1, ' ', false, json::error_handler_t::replace);
-  (void)harness::baseline_json(run).dump(-1, ' ', false, json::error_handler_t::replace);
+void gate_on(const analysis::GateRun& run) {
+  const analysis::GateReport report = analysis::evaluate_gate(every_rule(), run, &run);
+  (void)analysis::gate_text(report);
+  (void)analysis::gate_markdown(report);
+  (void)analysis::gate_json(report).dump(-1, ' ', false, json::error_handler_t::replace);
+  (void)analysis::baseline_json(run).dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 // trials.jsonl: read as resume, merge, report, history and the gate read it. `context` is the
 // run.json beside it.
 void as_records(const std::filesystem::path& file, const json& context) {
   size_t dropped = 0;
-  std::vector<json> records = harness::read_records(file, &dropped);
-  harness::check_run_context(context, "run.json");
-  harness::sort_records(records, harness::scenario_order_of_context(context));
-  for (const json& r : records) (void)harness::record_line(r);
-  (void)harness::records_csv(records);
-  const json summary = harness::summarize(records, {}, harness::StatisticsConfig{});
-  (void)harness::summary_markdown(summary);
-  gate_on(harness::gate_run_from_records(context, records));
+  std::vector<json> records = batch::read_records(file, &dropped);
+  batch::check_run_context(context, "run.json");
+  batch::sort_records(records, batch::scenario_order_of_context(context));
+  for (const json& r : records) (void)batch::record_line(r);
+  (void)batch::records_csv(records);
+  const json summary = analysis::summarize(records, {}, batch::StatisticsConfig{});
+  (void)analysis::summary_markdown(summary);
+  gate_on(analysis::gate_run_from_records(context, records));
 }
 
 }  // namespace
@@ -76,7 +76,7 @@ void results_body(const uint8_t* data, size_t size) {
     }
   }
   try {
-    gate_on(harness::read_gate_run(file));
+    gate_on(analysis::read_gate_run(file));
   } catch (const core::InputError& e) {  // not a summary or baseline, a field missing, ...
     note_refusal(e);
   }

@@ -10,8 +10,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "harness/aggregate.hpp"
-#include "harness/records.hpp"
+#include "analysis/aggregate.hpp"
+#include "batch/records.hpp"
 
 namespace crawlbench::report {
 namespace {
@@ -43,9 +43,10 @@ TEST(HtmlReport, WritesTablesAndSaysWhyPlotsAreMissing) {
   const std::vector<json> records = {record("flat", 0, "success"), record("flat", 1, "stuck"),
                                      record("stairs", 0, "success")};
   std::ofstream jsonl(dir / "trials.jsonl");
-  for (const json& r : records) jsonl << harness::record_line(r);
+  for (const json& r : records) jsonl << batch::record_line(r);
   jsonl.close();
-  std::ofstream(dir / "summary.json") << harness::summarize(records, {"flat", "stairs"}, {}).dump();
+  std::ofstream(dir / "summary.json")
+      << analysis::summarize(records, {"flat", "stairs"}, {}).dump();
   std::ofstream(dir / "run.json") << json{{"suite", "s"}, {"seed", 3}, {"host", "h"}}.dump();
 
   ReportOptions options;

@@ -7,15 +7,15 @@
 #include <filesystem>
 #include <fstream>
 
-#include "harness/records.hpp"
+#include "batch/records.hpp"
 
 namespace crawlbench::report {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<harness::TrajectoryRow> two_rows() {
-  harness::TrajectoryRow a, b;
+std::vector<batch::TrajectoryRow> two_rows() {
+  batch::TrajectoryRow a, b;
   a.time_s = 1.0;
   a.p_WR = core::Vec3(0, 0, 0.1);
   a.yaw_rad = core::deg_to_rad(170);
@@ -32,7 +32,7 @@ std::vector<harness::TrajectoryRow> two_rows() {
 TEST(RecordedTrial, ReadsTheTrajectoryFilesTheHarnessWrites) {
   const auto rows = two_rows();
   const fs::path file = fs::temp_directory_path() / "crawlbench_recorded_trial_test.csv";
-  std::ofstream(file) << harness::trajectory_csv(rows);
+  std::ofstream(file) << batch::trajectory_csv(rows);
   const auto back = read_trajectory_csv(file);
   ASSERT_EQ(back.size(), 2u);
   EXPECT_DOUBLE_EQ(back[1].time_s, 2.0);
@@ -49,13 +49,13 @@ TEST(RecordedTrial, DebrisIsWhereItsLastRecordedMovePutIt) {
   const core::Pose X_moved = core::make_pose(core::Vec3(3, 1, 0.2), 0.1, 0.2, 0.3);
   rows[1].moved_debris.push_back({1, X_moved});
   const fs::path file = fs::temp_directory_path() / "crawlbench_recorded_trial_test.debris.csv";
-  std::ofstream(file) << harness::debris_track_csv(rows);
+  std::ofstream(file) << batch::debris_track_csv(rows);
   const auto track = read_debris_track_csv(file);
   fs::remove(file);
   ASSERT_EQ(track.size(), 1u);
   EXPECT_DOUBLE_EQ(track[0].time_s, 2.0);
   EXPECT_TRUE(track[0].pose.X_WP.isApprox(X_moved, 1e-8));
-  EXPECT_EQ(harness::debris_track_csv(two_rows()), "") << "no moves, no file";
+  EXPECT_EQ(batch::debris_track_csv(two_rows()), "") << "no moves, no file";
 
   terrain::TerrainMesh terrain;
   terrain.loose_pieces.resize(2);
@@ -85,7 +85,7 @@ TEST(RecordedTrial, InterpolatesBetweenRowsAndWrapsYaw) {
 TEST(RecordedTrial, LinkPosesFollowTheRecordedBaseAndFlipperAngles) {
   const robot::RobotModel model =
       robot::load_robot(CRAWLBENCH_SOURCE_DIR "/assets/crawler/robot.yaml");
-  harness::TrajectoryRow row;
+  batch::TrajectoryRow row;
   row.p_WR = core::Vec3(2.0, -1.0, 0.3);
   row.yaw_rad = core::kPi / 2;
   row.joint_angle_rad = {0.5, 0.0, 0.0, 0.0};
@@ -94,7 +94,7 @@ TEST(RecordedTrial, LinkPosesFollowTheRecordedBaseAndFlipperAngles) {
   EXPECT_TRUE(X_WL[model.root_link].translation().isApprox(row.p_WR, 1e-12));
   // The LF flipper link turned 0.5 rad about its joint axis relative to the zero pose.
   const int lf = model.joints[model.flipper_joints[0]].child_link;
-  harness::TrajectoryRow zero = row;
+  batch::TrajectoryRow zero = row;
   zero.joint_angle_rad = {0, 0, 0, 0};
   const auto X0 = link_poses_W(model, zero);
   const double turned = Eigen::AngleAxisd(X0[lf].linear().transpose() * X_WL[lf].linear()).angle();

@@ -51,7 +51,7 @@ class RendererTest : public ::testing::Test {
     mesh = terrain::generate_terrain(step, rng);
     model = robot::load_robot(CRAWLBENCH_SOURCE_DIR "/assets/crawler/robot.yaml");
   }
-  RgbImage draw(const harness::TrajectoryRow& row, const Camera& camera) {
+  RgbImage draw(const batch::TrajectoryRow& row, const Camera& camera) {
     SceneRenderer renderer(sensors::make_embree_device(), mesh, model);
     return renderer.render(camera, link_poses_W(model, row), 240, 160);
   }
@@ -60,7 +60,7 @@ class RendererTest : public ::testing::Test {
 };
 
 TEST_F(RendererTest, RobotAppearsWhereItsPosePutsItAndMovesWithIt) {
-  harness::TrajectoryRow row;
+  batch::TrajectoryRow row;
   row.p_WR = core::Vec3(0.0, 0.0, 0.085);  // pulley axes at r_p above the ground
   // Seen from -y (the robot's right side), +x runs to the right of the image.
   const Camera camera = orbit_camera(core::Vec3(0.25, 0, 0.1), 3.0, core::kPi / 2, 0.3);
@@ -92,7 +92,7 @@ TEST_F(RendererTest, LooseDebrisIsDrawnWhereItsPoseIs) {
   cube.X_WP = core::make_pose(core::Vec3(0.0, -1.0, 0.15), 0, 0, 0);
   mesh.loose_pieces.push_back(cube);
   SceneRenderer renderer(sensors::make_embree_device(), mesh, model);
-  harness::TrajectoryRow row;
+  batch::TrajectoryRow row;
   row.p_WR = core::Vec3(-2.0, 1.0, 0.085);  // out of the way
   const Camera camera = orbit_camera(core::Vec3(0.5, -1.0, 0.1), 3.5, core::kPi / 2, 0.3);
   // Debris is (150, 130, 110) times its shading; sand (200, 186, 156) has other ratios.
@@ -113,7 +113,7 @@ TEST_F(RendererTest, LooseDebrisIsDrawnWhereItsPoseIs) {
 }
 
 TEST_F(RendererTest, RaisedFlipperIsDrawnHigher) {
-  harness::TrajectoryRow row;
+  batch::TrajectoryRow row;
   row.p_WR = core::Vec3(0.0, 0.0, 0.085);
   const Camera camera = orbit_camera(core::Vec3(0, 0, 0.1), 2.0, core::kPi / 2, 0.2);
   const Blob flat = find(draw(row, camera), flipper_green);  // RF, on the near side
@@ -127,7 +127,7 @@ TEST_F(RendererTest, RaisedFlipperIsDrawnHigher) {
 TEST_F(RendererTest, OverviewCameraShowsAnyPathLeftToRight) {
   // A path along +y (heading 90 deg): seen from its right-hand side (+x), so the robot at the
   // end is to the right of the robot at the start, both in the picture.
-  harness::TrajectoryRow start, end;
+  batch::TrajectoryRow start, end;
   start.p_WR = core::Vec3(-1.0, -1.0, 0.085);
   start.yaw_rad = end.yaw_rad = core::kPi / 2;
   end.p_WR = core::Vec3(-1.0, 1.5, 0.085);
@@ -143,7 +143,7 @@ TEST_F(RendererTest, OverviewCameraShowsAnyPathLeftToRight) {
 
 TEST_F(RendererTest, TopDownImageMapsHeightsAndDrawsThePath) {
   const terrain::HeightOracle oracle(mesh);
-  std::vector<harness::TrajectoryRow> path(2);
+  std::vector<batch::TrajectoryRow> path(2);
   path[0].p_WR = core::Vec3(0, 0, 0.1);
   path[0].mode = "traversing";
   path[1].p_WR = core::Vec3(1.0, 0, 0.1);

@@ -11,11 +11,11 @@
 #include <map>
 
 #include "../../perception/synthetic_terrain.hpp"
-#include "control/api_adapter.hpp"
 #include "control/baselines.hpp"
-#include "control/external_controller.hpp"
 #include "control/kanazawa_controller.hpp"
-#include "control/plugin_controller.hpp"
+#include "hosting/api_adapter.hpp"
+#include "hosting/external_controller.hpp"
+#include "hosting/plugin_controller.hpp"
 
 namespace crawlbench {
 namespace {
@@ -30,7 +30,7 @@ const core::PointCloud& bench_cloud() {
   return cloud;
 }
 
-const api::Kinematics kKinematics = control::to_api(control::Kinematics{});
+const api::Kinematics kKinematics = hosting::to_api(control::Kinematics{});
 
 api::TickInput api_input(double t, bool with_cloud) {
   api::TickInput in{};
@@ -72,25 +72,25 @@ void BM_Leveling_Direct(benchmark::State& state) {
 BENCHMARK(BM_Leveling_Direct)->Unit(benchmark::kMicrosecond);
 
 void BM_Leveling_Builtin(benchmark::State& state) {
-  control::BuiltinController controller(
+  hosting::BuiltinController controller(
       std::make_unique<control::ImuLevelingController>(control::ImuLevelingParams{}));
   run_api(state, controller, false);
 }
 BENCHMARK(BM_Leveling_Builtin)->Unit(benchmark::kMicrosecond);
 
 void BM_Leveling_Plugin(benchmark::State& state) {
-  control::PluginController controller(control::PluginLibrary::open(LEVELING_PLUGIN), {});
+  hosting::PluginController controller(hosting::PluginLibrary::open(LEVELING_PLUGIN), {});
   run_api(state, controller, state.range(0) != 0);
 }
 BENCHMARK(BM_Leveling_Plugin)->Arg(0)->Arg(1)->ArgName("cloud")->Unit(benchmark::kMicrosecond);
 
 /// Arg: 0 nothing more, 1 the cloud, 2 the elevation grid (41 x 21 cells).
 void BM_Leveling_External(benchmark::State& state) {
-  control::ExternalSpec spec;
+  hosting::ExternalSpec spec;
   spec.command = {"/usr/bin/python3", LEVELING_PY};
   if (state.range(0) == 1) spec.command.push_back("--cloud");
   if (state.range(0) == 2) spec.command.push_back("--elevation-map");
-  control::ExternalController controller(spec);
+  hosting::ExternalController controller(spec);
   run_api(state, controller, state.range(0) != 0);
 }
 BENCHMARK(BM_Leveling_External)
@@ -103,7 +103,7 @@ BENCHMARK(BM_Leveling_External)
 
 /// The elevation grid alone (what a plugin or external controller that asks for it adds).
 void BM_ElevationMapBuild(benchmark::State& state) {
-  control::ElevationMapBuilder builder;
+  hosting::ElevationMapBuilder builder;
   const api::TickInput in = api_input(0.0, true);
   for (auto _ : state) benchmark::DoNotOptimize(builder.build(in));
 }
@@ -124,7 +124,7 @@ void BM_Kanazawa_Direct(benchmark::State& state) {
 BENCHMARK(BM_Kanazawa_Direct)->Unit(benchmark::kMicrosecond);
 
 void BM_Kanazawa_Builtin(benchmark::State& state) {
-  control::BuiltinController controller(
+  hosting::BuiltinController controller(
       std::make_unique<control::KanazawaController>(control::KanazawaParams{}));
   run_api(state, controller, true);
 }

@@ -20,7 +20,7 @@ void BM_RenderFrame(benchmark::State& state) {
   const robot::RobotModel model =
       robot::load_robot(CRAWLBENCH_SOURCE_DIR "/assets/crawler/robot.yaml");
   report::SceneRenderer renderer(sensors::make_embree_device(), mesh, model);
-  harness::TrajectoryRow row;
+  batch::TrajectoryRow row;
   row.p_WR = core::Vec3(1.0, 0.0, 0.085);
   double x = 1.0;
   for (auto _ : state) {

@@ -1,6 +1,6 @@
 // An example crawlbench controller plugin: flippers that level the body from the IMU alone.
 // It is the rule of the built-in `imu_leveling` baseline (src/control/baselines.hpp), written
-// again against the public header only, so that tests/control/plugin_example_test.cpp can check
+// again against the public header only, so that tests/hosting/plugin_example_test.cpp can check
 // that this plugin and the built-in give the same trial records:
 //   dθ_f/dt = gain·(−σ_f·pitch' + λ_f·roll') − leak·(θ_f − nominal),
 // σ_f = +1 front / −1 rear, λ_f = +1 left / −1 right, pitch' and roll' the IMU angles with a

@@ -1,0 +1,677 @@
+#include "distributed/mpi_run.hpp"
+
+#include <fcntl.h>
+#include <mpi.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <deque>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "batch/records.hpp"
+#include "batch/scheduler.hpp"
+#include "core/error.hpp"
+#include "core/text.hpp"
+
+namespace crawlbench::distributed {
+
+using batch::default_jobs;
+using batch::FinishedCallback;
+using batch::FinishedTrial;
+using batch::read_suite_file;
+using batch::record_line;
+using batch::run_one_trial;
+using batch::RunnerFactory;
+using batch::SchedulerOptions;
+using batch::SuiteReadOptions;
+using batch::SuiteSpec;
+using batch::to_string;
+using batch::trajectory_from_json;
+using batch::trajectory_to_json;
+using batch::trial_id;
+using batch::TrialRef;
+using batch::TrialRunner;
+using study::ProgressMode;
+using study::run_suite;
+using study::RunOptions;
+using study::RunReport;
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Point-to-point tags. Rank 0 broadcasts the setup; everything else is one of these.
+constexpr int kTagRequest = 1;  // rank -> 0: int32, idle slots wanting trials
+constexpr int kTagAssign = 2;   // 0 -> rank: uint64 pairs (scenario, index); none = no more work
+constexpr int kTagResult = 3;   // rank -> 0: "scenario index\n" + record line + trajectory JSON
+constexpr int kTagBye = 4;      // rank -> 0: int64, trials this rank ran; it sends nothing more
+constexpr int kTagFailed = 5;   // rank -> 0: text; the rank cannot run trials (and says why)
+
+// At most this many trials in one assignment: keeps the message small enough to be sent
+// eagerly (MPI_Send returns at once), so rank 0 never blocks on a rank that is sending.
+constexpr size_t kMaxAssign = 64;
+
+/// How long a main thread waits for a local trial to finish before it polls MPI again: short
+/// right after something happened (a rank waiting for its next trial waits for this), doubling
+/// while nothing does, up to 1 ms (so an idle rank costs next to no CPU).
+class PollBackoff {
+ public:
+  std::chrono::microseconds next(bool busy) {
+    wait_ = busy ? std::chrono::microseconds(0)
+                 : std::min(std::chrono::microseconds(1000),
+                            std::max(std::chrono::microseconds(5), 2 * wait_));
+    return wait_;
+  }
+
+ private:
+  std::chrono::microseconds wait_{0};
+};
+
+// SIGTERM is how mpirun (and srun) end a job when one of its ranks dies; rank 0 then prints the
+// trials in flight. A signal handler can only see process-wide state: this is that state.
+std::atomic<int> g_terminate_signal{0};
+extern "C" void on_terminate(int sig) { g_terminate_signal.store(sig); }
+
+void check_mpi(int code, const char* what) {
+  if (code == MPI_SUCCESS) return;
+  char text[MPI_MAX_ERROR_STRING];
+  int length = 0;
+  MPI_Error_string(code, text, &length);
+  throw std::runtime_error(std::string(what) + " failed: " + std::string(text, length));
+}
+
+/// MPI for the lifetime of the object (if nobody initialised it before).
+class MpiSession {
+ public:
+  MpiSession() {
+    int initialised = 0;
+    MPI_Initialized(&initialised);
+    if (!initialised) {
+      int provided = 0;
+      // FUNNELED: only the main thread calls MPI; the trial threads never do. Debian's
+      // OpenMPI 4.1.4 provides up to MPI_THREAD_MULTIPLE, which this does not need.
+      check_mpi(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided),
+                "MPI_Init_thread");
+      owner_ = true;
+      if (provided < MPI_THREAD_FUNNELED) {
+        throw std::runtime_error("the MPI library provides thread level " +
+                                 std::to_string(provided) +
+                                 ", crawlbench --mpi needs MPI_THREAD_FUNNELED");
+      }
+    }
+    // Errors come back as codes (check_mpi throws), so that rank 0 can say what was in flight
+    // before the job ends, instead of MPI aborting inside the call.
+    MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  }
+  ~MpiSession() {
+    if (owner_) MPI_Finalize();
+  }
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+ private:
+  bool owner_ = false;
+  int rank_ = 0, size_ = 1;
+};
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+void broadcast_text(std::string& text, int rank) {
+  uint64_t size = text.size();
+  check_mpi(MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  if (rank != 0) text.resize(size);
+  check_mpi(MPI_Bcast(text.data(), static_cast<int>(size), MPI_CHAR, 0, MPI_COMM_WORLD),
+            "MPI_Bcast");
+}
+
+void send_text(const std::string& text, int to, int tag) {
+  check_mpi(MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD),
+            "MPI_Send");
+}
+
+std::string receive_text(const MPI_Status& status) {
+  int count = 0;
+  MPI_Get_count(&status, MPI_CHAR, &count);
+  std::string text(static_cast<size_t>(count), '\0');
+  check_mpi(MPI_Recv(text.data(), count, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG,
+                     MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+            "MPI_Recv");
+  return text;
+}
+
+template <typename T>
+T receive_value(const MPI_Status& status, MPI_Datatype type) {
+  T value{};
+  check_mpi(MPI_Recv(&value, 1, type, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD,
+                     MPI_STATUS_IGNORE),
+            "MPI_Recv");
+  return value;
+}
+
+/// A trial as it travels: "scenario index\n", then (unless it was cancelled) its record line
+/// exactly as trials.jsonl holds it, then its trajectory as JSON rows (when recorded).
+std::string encode_result(const TrialRef& ref, const std::optional<FinishedTrial>& done) {
+  std::string text = std::to_string(ref.scenario) + " " + std::to_string(ref.index) + "\n";
+  if (!done) return text;
+  text += record_line(done->record);
+  if (!done->trajectory.empty()) {
+    text +=
+        trajectory_to_json(done->trajectory).dump(-1, ' ', false, json::error_handler_t::replace);
+  }
+  return text;
+}
+
+struct DecodedResult {
+  size_t scenario = 0;
+  uint64_t index = 0;
+  std::optional<FinishedTrial> done;  ///< empty: the trial was cancelled on its rank
+};
+
+DecodedResult decode_result(const std::string& text) {
+  DecodedResult r;
+  const size_t head_end = text.find('\n');
+  if (head_end == std::string::npos) throw std::runtime_error("malformed MPI result message");
+  std::istringstream head(text.substr(0, head_end));
+  head >> r.scenario >> r.index;
+  if (head_end + 1 == text.size()) return r;
+  const size_t line_end = text.find('\n', head_end + 1);
+  if (line_end == std::string::npos) throw std::runtime_error("malformed MPI result record");
+  FinishedTrial done;
+  done.record = json::parse(text.substr(head_end + 1, line_end - head_end - 1));
+  if (line_end + 1 < text.size())
+    done.trajectory = trajectory_from_json(json::parse(text.substr(line_end + 1)));
+  r.done = std::move(done);
+  return r;
+}
+
+/// A rank's -j trial threads. The main thread submits trials and collects what finished;
+/// the trial threads only run trials (they never call MPI).
+class SlotPool {
+ public:
+  struct Done {
+    TrialRef ref;
+    std::optional<FinishedTrial> finished;  ///< empty: cancelled
+  };
+
+  SlotPool(size_t slots, const SuiteSpec& suite, const TrialRunner& runner,
+           const SchedulerOptions& options)
+      : slots_(slots), suite_(suite), runner_(runner), options_(options) {
+    for (size_t i = 0; i < slots; ++i) threads_.emplace_back([this] { work(); });
+  }
+  ~SlotPool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    queued_cv_.notify_all();
+    for (auto& t : threads_) t.join();
+  }
+  SlotPool(const SlotPool&) = delete;
+  SlotPool& operator=(const SlotPool&) = delete;
+
+  /// Slots without a trial (queued, running or finished but not yet taken).
+  size_t free_slots() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return slots_ - busy_;
+  }
+  bool idle() const { return free_slots() == slots_; }
+  void submit(TrialRef ref) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      queued_.push_back(std::move(ref));
+      ++busy_;
+    }
+    queued_cv_.notify_one();
+  }
+  /// What finished since the last call; waits up to `wait` for something when nothing has.
+  std::vector<Done> take_finished(std::chrono::microseconds wait) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (finished_.empty() && wait.count() > 0) {
+      finished_cv_.wait_for(lock, wait, [this] { return !finished_.empty(); });
+    }
+    std::vector<Done> out(std::make_move_iterator(finished_.begin()),
+                          std::make_move_iterator(finished_.end()));
+    finished_.clear();
+    busy_ -= out.size();
+    return out;
+  }
+
+ private:
+  void work() {
+    for (;;) {
+      TrialRef ref;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        queued_cv_.wait(lock, [this] { return stopping_ || !queued_.empty(); });
+        if (queued_.empty()) return;
+        ref = std::move(queued_.front());
+        queued_.pop_front();
+      }
+      Done done{ref, run_one_trial(suite_, ref, runner_, options_)};
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        finished_.push_back(std::move(done));
+      }
+      finished_cv_.notify_one();
+    }
+  }
+
+  const size_t slots_;
+  const SuiteSpec& suite_;
+  const TrialRunner& runner_;
+  const SchedulerOptions options_;
+  mutable std::mutex mutex_;
+  std::condition_variable queued_cv_, finished_cv_;
+  std::deque<TrialRef> queued_;
+  std::vector<Done> finished_;
+  size_t busy_ = 0;
+  bool stopping_ = false;
+  std::vector<std::thread> threads_;
+};
+
+/// mpi_queue.log: one line per hand-out, written with one write() each (like trials.jsonl),
+/// so that it is complete up to the moment any process of the job is killed.
+class QueueLog {
+ public:
+  explicit QueueLog(const fs::path& file) {
+    fd_ = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw core::FileError("cannot append to " + file.string());
+  }
+  ~QueueLog() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  QueueLog(const QueueLog&) = delete;
+  QueueLog& operator=(const QueueLog&) = delete;
+  void line(const std::string& text) {
+    const std::string data = text + "\n";
+    size_t done = 0;
+    while (done < data.size()) {
+      const ssize_t n = ::write(fd_, data.data() + done, data.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) throw core::FileError("cannot write mpi_queue.log");
+      done += static_cast<size_t>(n);
+    }
+  }
+
+ private:
+  int fd_ = -1;
+};
+
+/// What rank 0 knows of one rank.
+struct RankState {
+  std::map<std::string, TrialRef> in_flight;  ///< by trial id
+  bool told_no_more = false;
+  bool finished = false;  ///< said bye or failed; sends nothing more
+  uint64_t trials = 0;
+};
+
+std::string in_flight_text(const std::vector<RankState>& ranks) {
+  std::ostringstream out;
+  size_t total = 0;
+  for (const RankState& r : ranks) total += r.in_flight.size();
+  out << total << " trial(s) in flight";
+  for (size_t rank = 0; rank < ranks.size(); ++rank) {
+    if (ranks[rank].in_flight.empty()) continue;
+    out << "\n  rank " << rank << ":";
+    for (const auto& [id, ref] : ranks[rank].in_flight) out << " " << id;
+  }
+  return out.str();
+}
+
+/// Rank 0's executor: the work queue. Runs until every trial is recorded (or, after a cancel,
+/// until the trials in flight have come back) and every other rank has said bye.
+void coordinate(const MpiSession& mpi, const std::string& setup, const SuiteSpec& suite,
+                const std::vector<TrialRef>& todo, const TrialRunner& runner,
+                const SchedulerOptions& options, const fs::path& dir,
+                const FinishedCallback& on_finished, bool verbose, std::ostream& err,
+                size_t* cancelled_elsewhere) {
+  // On --resume, the trials the previous run had handed out but not recorded are named.
+  const fs::path log_file = dir / "mpi_queue.log";
+  {
+    std::set<std::string> todo_ids;
+    for (const TrialRef& r : todo) todo_ids.insert(r.id);
+    const std::vector<QueueAssignment> before = handed_out(log_file, todo_ids);
+    if (!before.empty()) {
+      err << "mpi: " << before.size()
+          << " trial(s) were handed out but not recorded when the previous run stopped; "
+          << "running them again:";
+      for (const QueueAssignment& a : before)
+        err << " " << a.trial_id << " (rank " << a.rank << ")";
+      err << "\n";
+    }
+  }
+  QueueLog log(log_file);
+  log.line("# " + core::utc_timestamp() + " run with " + std::to_string(mpi.size()) +
+           " ranks; lines: <rank> <trial id> handed out");
+
+  std::string setup_text = setup;
+  broadcast_text(setup_text, 0);
+
+  std::vector<RankState> ranks(static_cast<size_t>(mpi.size()));
+  size_t next = 0;
+  auto cancelled = [&] { return options.cancel && options.cancel->load(); };
+  auto work_left = [&] { return next < todo.size() && !cancelled(); };
+  auto hand_out = [&](int rank, size_t wanted) {
+    std::vector<TrialRef> refs;
+    while (refs.size() < wanted && work_left()) {
+      const TrialRef& ref = todo[next++];
+      log.line(std::to_string(rank) + " " + ref.id);
+      ranks[static_cast<size_t>(rank)].in_flight.emplace(ref.id, ref);
+      refs.push_back(ref);
+    }
+    return refs;
+  };
+  auto record = [&](int rank, const std::string& id, std::optional<FinishedTrial>&& done) {
+    RankState& state = ranks[static_cast<size_t>(rank)];
+    state.in_flight.erase(id);
+    if (done) {
+      ++state.trials;
+      on_finished(std::move(*done));
+    } else if (rank != 0) {
+      ++*cancelled_elsewhere;
+    }
+  };
+
+  const size_t jobs = static_cast<size_t>(options.jobs > 0 ? options.jobs : default_jobs());
+  SlotPool pool(jobs, suite, runner, options);
+  const double cpu_start_s = thread_cpu_seconds();
+  PollBackoff backoff;
+  auto previous_term = std::signal(SIGTERM, on_terminate);
+  try {
+    for (;;) {
+      if (const int sig = g_terminate_signal.load()) {
+        // mpirun ends the whole job this way when a rank dies (OpenMPI's default). What is
+        // recorded stays recorded; say what was in flight, and how to finish.
+        err << "mpi: rank 0 received signal " << sig << " (the launcher ends the job: a rank died, "
+            << "or it was interrupted); " << in_flight_text(ranks) << "\n"
+            << "mpi: every finished trial is in " << (dir / "trials.jsonl").string()
+            << "; run the same command with --resume to finish\n";
+        err.flush();
+        std::_Exit(128 + sig);
+      }
+      bool busy = false;
+      // Local slots first: they cost nothing to fill.
+      for (auto& done : pool.take_finished(std::chrono::microseconds(0))) {
+        record(0, done.ref.id, std::move(done.finished));
+        busy = true;
+      }
+      for (const TrialRef& ref : hand_out(0, pool.free_slots())) {
+        pool.submit(ref);
+        busy = true;
+      }
+      int flag = 0;
+      MPI_Status status;
+      check_mpi(MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status),
+                "MPI_Iprobe");
+      // At most 256 messages in a row, so that rank 0's own slots are refilled in between.
+      for (int handled = 0; flag && handled < 256; ++handled) {
+        busy = true;
+        const int source = status.MPI_SOURCE;
+        RankState& state = ranks[static_cast<size_t>(source)];
+        switch (status.MPI_TAG) {
+          case kTagRequest: {
+            const int32_t wanted = receive_value<int32_t>(status, MPI_INT32_T);
+            std::vector<uint64_t> pairs;
+            for (const TrialRef& ref : hand_out(source, std::min<size_t>(wanted, kMaxAssign))) {
+              pairs.push_back(ref.scenario);
+              pairs.push_back(ref.index);
+            }
+            if (pairs.empty()) state.told_no_more = true;
+            check_mpi(MPI_Send(pairs.data(), static_cast<int>(pairs.size()), MPI_UINT64_T, source,
+                               kTagAssign, MPI_COMM_WORLD),
+                      "MPI_Send");
+            break;
+          }
+          case kTagResult: {
+            DecodedResult r = decode_result(receive_text(status));
+            record(source, trial_id(suite.scenarios.at(r.scenario).name, r.index),
+                   std::move(r.done));
+            break;
+          }
+          case kTagBye:
+            receive_value<int64_t>(status, MPI_INT64_T);
+            state.finished = true;
+            break;
+          case kTagFailed: {
+            err << "mpi: rank " << source << " cannot run trials: " << receive_text(status) << "\n";
+            state.finished = true;
+            break;
+          }
+          default:
+            throw std::runtime_error("unexpected MPI message tag " +
+                                     std::to_string(status.MPI_TAG));
+        }
+        check_mpi(MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status),
+                  "MPI_Iprobe");
+      }
+      bool all_done = !work_left() && pool.idle();
+      for (size_t rank = 1; rank < ranks.size(); ++rank)
+        all_done = all_done && ranks[rank].finished;
+      if (all_done) break;
+      const std::chrono::microseconds wait = backoff.next(busy);
+      if (!busy) {
+        for (auto& done : pool.take_finished(wait)) {
+          record(0, done.ref.id, std::move(done.finished));
+        }
+      }
+    }
+  } catch (const std::exception& e) {
+    err << "mpi: the work queue failed: " << e.what() << "; " << in_flight_text(ranks) << "\n";
+    throw;
+  }
+  std::signal(SIGTERM, previous_term);
+  for (size_t rank = 1; rank < ranks.size(); ++rank) {
+    // A rank that failed after taking trials (it cannot, today: it fails before asking) would
+    // leave them here; say so rather than lose them silently.
+    if (!ranks[rank].in_flight.empty()) {
+      err << "mpi: rank " << rank << " ended with " << ranks[rank].in_flight.size()
+          << " trial(s) unrecorded; --resume runs them\n";
+    }
+  }
+  // Where scaling ends: the main thread of rank 0 takes every record. Its CPU time per trial
+  // (an upper bound: it includes idle polling) says how many trials/s it could take at most.
+  const double cpu_s = thread_cpu_seconds() - cpu_start_s;
+  uint64_t total = 0;
+  std::ostringstream per_rank;
+  for (size_t rank = 0; rank < ranks.size(); ++rank) {
+    total += ranks[rank].trials;
+    per_rank << (rank ? ", " : "") << rank << ": " << ranks[rank].trials;
+  }
+  if (verbose) {
+    err << "mpi: " << ranks.size() << " ranks, trials per rank " << per_rank.str()
+        << "; rank 0's queue thread used " << cpu_s << " s of CPU";
+    if (total) err << " (" << 1e6 * cpu_s / static_cast<double>(total) << " us per trial)";
+    err << "\n";
+  }
+}
+
+/// A rank other than 0: reads the suite, checks it is rank 0's, then asks for trials while
+/// it has idle slots and sends each result back.
+RunReport serve(const MpiSession& mpi, const RunOptions& options, const RunnerFactory& factory,
+                std::ostream& err, const std::atomic<bool>* cancel) {
+  RunReport report;
+  std::string setup_text;
+  broadcast_text(setup_text, mpi.rank());
+  const json setup = json::parse(setup_text);
+  if (!setup.value("run", false)) return report;  // rank 0 listed, or refused the input
+
+  std::optional<SuiteSpec> suite;
+  std::unique_ptr<TrialRunner> runner;
+  try {
+    SuiteReadOptions read_options;
+    read_options.terrain_dirs = options.terrain_dirs;
+    suite = read_suite_file(options.suite_file, read_options);
+    if (suite->hash != setup.value("suite_hash", "")) {
+      throw core::InputError("its suite file " + options.suite_file.string() + " has hash " +
+                             suite->hash + ", rank 0's has " + setup.value("suite_hash", "?") +
+                             " (the same path must hold the same suite on every node)");
+    }
+    runner = factory(*suite);
+  } catch (const std::exception& e) {
+    // Rank 0 prints why and goes on without this rank. The exit code stays 0: mpirun ends the
+    // whole job as soon as one process exits with another.
+    send_text(e.what(), 0, kTagFailed);
+    return report;
+  }
+  SchedulerOptions scheduler;
+  scheduler.jobs = options.jobs > 0 ? options.jobs : default_jobs();
+  scheduler.wall_time_limit_s = setup.value("wall_time_limit_s", 0.0);
+  scheduler.record_trajectories = setup.value("record_trajectories", false);
+  scheduler.cancel = cancel;
+
+  SlotPool pool(static_cast<size_t>(scheduler.jobs), *suite, *runner, scheduler);
+  bool request_pending = false, no_more = false;
+  PollBackoff backoff;
+  for (;;) {
+    bool busy = false;
+    for (auto& done : pool.take_finished(std::chrono::microseconds(0))) {
+      if (done.finished) ++report.trials_run;
+      send_text(encode_result(done.ref, done.finished), 0, kTagResult);
+      busy = true;
+    }
+    if (cancel && cancel->load()) no_more = true;
+    const size_t free = pool.free_slots();
+    if (!no_more && !request_pending && free > 0) {
+      const int32_t wanted = static_cast<int32_t>(free);
+      check_mpi(MPI_Send(&wanted, 1, MPI_INT32_T, 0, kTagRequest, MPI_COMM_WORLD), "MPI_Send");
+      request_pending = true;
+    }
+    int flag = 0;
+    MPI_Status status;
+    check_mpi(MPI_Iprobe(0, kTagAssign, MPI_COMM_WORLD, &flag, &status), "MPI_Iprobe");
+    if (flag) {
+      busy = true;
+      int count = 0;
+      MPI_Get_count(&status, MPI_UINT64_T, &count);
+      std::vector<uint64_t> pairs(static_cast<size_t>(count));
+      check_mpi(MPI_Recv(pairs.data(), count, MPI_UINT64_T, 0, kTagAssign, MPI_COMM_WORLD,
+                         MPI_STATUS_IGNORE),
+                "MPI_Recv");
+      request_pending = false;
+      if (pairs.empty()) no_more = true;
+      for (size_t i = 0; i + 1 < pairs.size(); i += 2) {
+        TrialRef ref;
+        ref.scenario = static_cast<size_t>(pairs[i]);
+        ref.index = pairs[i + 1];
+        ref.id = trial_id(suite->scenarios.at(ref.scenario).name, ref.index);
+        pool.submit(std::move(ref));
+      }
+    }
+    if (no_more && !request_pending && pool.idle()) break;
+    const std::chrono::microseconds wait = backoff.next(busy);
+    if (!busy) {
+      for (auto& done : pool.take_finished(wait)) {
+        if (done.finished) ++report.trials_run;
+        send_text(encode_result(done.ref, done.finished), 0, kTagResult);
+      }
+    }
+  }
+  const int64_t ran = static_cast<int64_t>(report.trials_run);
+  check_mpi(MPI_Send(&ran, 1, MPI_INT64_T, 0, kTagBye, MPI_COMM_WORLD), "MPI_Send");
+  (void)err;
+  return report;
+}
+
+}  // namespace
+
+std::vector<QueueAssignment> handed_out(const fs::path& queue_log,
+                                        const std::set<std::string>& unrecorded) {
+  std::vector<QueueAssignment> out;
+  std::ifstream in(queue_log);
+  std::map<std::string, int> last_rank;
+  std::vector<std::string> order;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream fields(line);
+    QueueAssignment a;
+    if (line.empty() || line[0] == '#' || !(fields >> a.rank >> a.trial_id)) continue;
+    if (!unrecorded.count(a.trial_id)) continue;
+    if (!last_rank.count(a.trial_id)) order.push_back(a.trial_id);
+    last_rank[a.trial_id] = a.rank;
+  }
+  for (const std::string& id : order) out.push_back({last_rank[id], id});
+  return out;
+}
+
+RunReport run_suite_mpi(const RunOptions& options, const RunnerFactory& factory, std::ostream& out,
+                        std::ostream& err, const std::atomic<bool>* cancel) {
+  if (options.isolate) {
+    throw core::InputError("--mpi and --isolate cannot be combined (a rank runs its trials in " +
+                           std::string("threads)"));
+  }
+  MpiSession mpi;
+  if (mpi.rank() != 0) {
+    try {
+      return serve(mpi, options, factory, err, cancel);
+    } catch (const std::exception& e) {
+      err << "crawlbench: rank " << mpi.rank() << " failed: " << e.what() << "\n";
+      err.flush();
+      MPI_Abort(MPI_COMM_WORLD, static_cast<int>(core::ExitCode::kInternalError));
+      RunReport failed;
+      failed.exit_code = static_cast<int>(core::ExitCode::kInternalError);
+      return failed;
+    }
+  }
+
+  bool released = false;
+  size_t cancelled_elsewhere = 0;
+  RunOptions o = options;
+  o.extra_context["mpi"] = {{"ranks", mpi.size()}, {"thread_level", "MPI_THREAD_FUNNELED"}};
+  o.executor = [&](const SuiteSpec& suite, const std::vector<TrialRef>& todo,
+                   const TrialRunner& runner, const SchedulerOptions& scheduler,
+                   const fs::path& dir, const FinishedCallback& on_finished) {
+    const json setup = {{"run", true},
+                        {"suite_hash", suite.hash},
+                        {"wall_time_limit_s", scheduler.wall_time_limit_s},
+                        {"record_trajectories", scheduler.record_trajectories}};
+    released = true;
+    try {
+      coordinate(mpi, setup.dump(), suite, todo, runner, scheduler, dir, on_finished,
+                 options.progress != ProgressMode::kQuiet, err, &cancelled_elsewhere);
+    } catch (const std::exception& e) {
+      // The other ranks wait for rank 0: without it they would hang. End the job.
+      err << "crawlbench: rank 0 failed: " << e.what() << "\n";
+      err.flush();
+      MPI_Abort(MPI_COMM_WORLD, static_cast<int>(core::ExitCode::kInternalError));
+    }
+  };
+  auto release = [&] {
+    if (released) return;
+    released = true;
+    std::string stop = json{{"run", false}}.dump();
+    broadcast_text(stop, 0);
+  };
+  RunReport report;
+  try {
+    report = run_suite(o, factory, out, err, cancel);
+  } catch (...) {
+    release();  // the input was refused before any trial: let the other ranks go
+    throw;
+  }
+  release();  // --list runs nothing
+  if (cancelled_elsewhere && report.exit_code == 0) {
+    err << "mpi: " << cancelled_elsewhere << " trial(s) were cancelled on other ranks; run "
+        << "again with --resume to finish\n";
+    report.exit_code = static_cast<int>(core::ExitCode::kInterrupted);
+  }
+  return report;
+}
+
+}  // namespace crawlbench::distributed

@@ -1,0 +1,94 @@
+#pragma once
+/// External-process controllers: `controller: {command: ["python3", "mine.py"], ...}` runs a
+/// child process that speaks JSON lines on its stdin/stdout (protocol: src/hosting/README.md,
+/// "External controller protocol"). One child per worker thread, reused across that worker's
+/// trials (a `reset` message starts each trial) and started again after a failure.
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "crawlbench/controller.hpp"
+#include "hosting/api_adapter.hpp"
+
+namespace crawlbench::hosting {
+
+/// The protocol version the `hello` message carries; a child answering another is refused.
+inline constexpr int kExternalProtocolVersion = 1;
+
+/// `controller: {command: [...], params: {...}, tick_timeout_s, startup_timeout_s}`.
+struct ExternalSpec {
+  std::vector<std::string> command;  ///< program and arguments (searched on PATH), non-empty
+  ControllerParams params;           ///< sent with every `reset`
+  ElevationMapParams elevation_map;  ///< `elevation_map:`, for a child that asks for the grid
+  double tick_timeout_s = 1.0;       ///< longest wait for one reply (tick or reset), s, in (0, 600]
+  double startup_timeout_s = 10.0;   ///< longest wait for the `hello` reply, s, in (0, 600]
+  /// The child's working directory (the harness sets the suite's folder); empty = ours.
+  std::filesystem::path working_directory;
+};
+/// Reads `command`, `params`, `tick_timeout_s`, `startup_timeout_s` (and accepts `kind`).
+ExternalSpec read_external_spec(const core::ConfigNode& node);
+
+/// A reply line of the child that breaks the protocol. The message says what was wrong;
+/// ExternalController adds the child's command, kills the child and rethrows it.
+class ExternalReplyError : public ControllerError {
+ public:
+  using ControllerError::ControllerError;
+};
+
+/// What the child said in its `hello` reply.
+struct HelloReply {
+  std::string name = "external";
+  bool wants_cloud = false;  ///< asked for "cloud" in `inputs`
+  bool wants_map = false;    ///< asked for "elevation_map" in `inputs`
+};
+
+// The readers of the child's reply lines, apart from the process so that they can be tested
+// and fuzzed on text. Each throws ExternalReplyError on a line that breaks the protocol.
+
+/// The reply to `hello`: {"type": "hello", "protocol": 1, "name": ..., "inputs": [...]}.
+HelloReply parse_hello_reply(const std::string& line);
+/// The reply to `reset`: {"type": "ready"} (or {"error": "..."}).
+void parse_ready_reply(const std::string& line);
+/// The reply to a tick (`at` names it in messages: "tick at t = 1.000 s"): targets_rad, and
+/// optionally belt_speed_mps and mode, written to `out`; `mode` holds the mode label that
+/// out.mode then points into.
+void parse_tick_reply(const std::string& line, const std::string& at, api::TickOutput& out,
+                      std::string& mode);
+
+class ExternalProcess;
+
+/// One trial's controller on a worker's child process. The constructor takes the worker's
+/// child (or starts one and exchanges `hello`); reset() sends `reset`, tick() one `tick`
+/// request and waits for its reply. Any failure — the child exits, does not answer within
+/// the limit, prints invalid JSON or a reply of the wrong shape — kills the child and throws
+/// ControllerError with the reason; the next trial starts a new child.
+class ExternalController final : public api::Controller {
+ public:
+  explicit ExternalController(ExternalSpec spec);
+  ~ExternalController() override;  // hands a healthy child back to this thread's pool
+
+  const char* name() const override { return name_.c_str(); }
+  void reset() override;
+  void tick(const api::TickInput& input, api::TickOutput& output) override;
+
+  /// The child's process id (for tests), or -1.
+  int pid() const;
+
+ private:
+  [[noreturn]] void fail(const std::string& reason);
+  std::string request(const std::string& line, double timeout_s, const std::string& what);
+
+  ExternalSpec spec_;
+  std::unique_ptr<ExternalProcess> process_;
+  std::string name_ = "external";
+  bool wants_cloud_ = false;
+  std::optional<ElevationMapBuilder> map_builder_;  // when the child asks for the grid
+  std::string mode_;     // the last reply's mode label (TickOutput::mode points into it)
+  std::string message_;  // reused request buffer
+};
+
+}  // namespace crawlbench::hosting
