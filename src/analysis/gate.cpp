@@ -8,6 +8,7 @@
 
 #include "analysis/significance.hpp"
 #include "batch/inputs.hpp"
+#include "batch/selection.hpp"
 #include "core/frames.hpp"
 
 namespace crawlbench::analysis {

@@ -10,6 +10,7 @@
 namespace crawlbench::analysis {
 
 using batch::check_run_context;
+using batch::is_non_negative_integer;
 using batch::read_json_file;
 using batch::read_records;
 using batch::scenario_order_of_context;
@@ -95,7 +96,13 @@ GateTrial trial_from_json(const json& r, const std::string& where) {
   GateTrial t;
   try {
     t.trial_id = r.at("trial_id").get<std::string>();
-    t.seed = r.at("seed").get<uint64_t>();
+    const json& seed = r.at("seed");
+    if (!is_non_negative_integer(seed)) {
+      throw core::FileError(where + ": trial '" + t.trial_id +
+                            "': \"seed\" must be an integer in [0, 2^64), got " +
+                            seed.dump(-1, ' ', false, json::error_handler_t::replace));
+    }
+    t.seed = seed.get<uint64_t>();
     t.parameters = r.value("parameters", json::object());
     t.outcome = r.value("outcome", "");
     t.success = t.outcome == "success";

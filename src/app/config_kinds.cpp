@@ -1,5 +1,6 @@
 #include "app/config_kinds.hpp"
 
+#include "batch/selection.hpp"
 #include "batch/suite.hpp"
 #include "hosting/controller_factory.hpp"
 #include "robot/robot_config.hpp"

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "analysis/history.hpp"
+#include "batch/selection.hpp"
 #include "runner/map_dump.hpp"
 #include "runner/simulation_runner.hpp"
 #include "study/run.hpp"

@@ -2,5 +2,5 @@
 # beyond a trial's own metrics, so every batch mechanism builds and tests without Bullet.
 crawlbench_library(batch
   SOURCES catalog.cpp compute.cpp distributions.cpp inputs.cpp metrics.cpp records.cpp
-          run_context.cpp scheduler.cpp suite.cpp trial.cpp
+          run_context.cpp scheduler.cpp selection.cpp suite.cpp trial.cpp
   DEPS crawlbench::core TBB::tbb nlohmann_json::nlohmann_json)

@@ -252,6 +252,10 @@ std::string record_line(const json& record) {
   return record.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
+bool is_non_negative_integer(const json& value) {
+  return value.is_number_unsigned() || (value.is_number_integer() && value.get<int64_t>() >= 0);
+}
+
 json read_json_file(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw core::FileError("cannot read " + file.string());

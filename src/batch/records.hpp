@@ -31,6 +31,12 @@ nlohmann::json without_wall_time(nlohmann::json record);
 /// One line of trials.jsonl (compact, '\n'-terminated).
 std::string record_line(const nlohmann::json& record);
 
+/// Whether `value` is an integer in [0, 2^64): what a seed, a count or a byte size must be in a
+/// results file. Parsed text gives unsigned numbers; a document built in memory may hold
+/// signed ones. A number beyond 2^64 parses as a double and is not one (converting it would
+/// be undefined behaviour).
+bool is_non_negative_integer(const nlohmann::json& value);
+
 /// Reads one JSON file of a results folder (run.json, summary.json, a baseline). Throws
 /// core::FileError naming the file when it is missing or not valid JSON.
 nlohmann::json read_json_file(const std::filesystem::path& file);

@@ -65,11 +65,7 @@ void check_run_context(const json& context, const std::string& where) {
         "suite_file", "suite_hash", "started_at", "host", "command_line", "merged_at"}) {
     if (context.contains(key) && !context[key].is_string()) refuse(key, "a string", context[key]);
   }
-  // Parsed text gives unsigned numbers; a context built in memory may hold signed ones.
-  const auto non_negative_integer = [](const json& v) {
-    return v.is_number_unsigned() || (v.is_number_integer() && v.get<int64_t>() >= 0);
-  };
-  if (context.contains("seed") && !non_negative_integer(context["seed"])) {
+  if (context.contains("seed") && !is_non_negative_integer(context["seed"])) {
     refuse("seed", "a non-negative integer", context["seed"]);
   }
   for (const char* key : {"selection", "mpi"}) {
@@ -87,7 +83,7 @@ void check_run_context(const json& context, const std::string& where) {
     for (const json& i : inputs) {
       const bool ok = i.is_object() && i.contains("file") && i["file"].is_string() &&
                       i.contains("hash") && i["hash"].is_string() &&
-                      (!i.contains("bytes") || non_negative_integer(i["bytes"]));
+                      (!i.contains("bytes") || is_non_negative_integer(i["bytes"]));
       if (!ok) refuse("inputs", "a list of {file, hash, bytes}", i);
     }
   }

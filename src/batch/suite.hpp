@@ -94,17 +94,6 @@ SuiteSpec read_suite_string(const std::string& text, const std::string& name,
                             const std::filesystem::path& base_directory,
                             const SuiteReadOptions& options = {});
 
-/// Which trials to run.
-struct TrialSelection {
-  /// fnmatch globs (*, ?, [...]) over scenario names or trial ids, several separated by commas;
-  /// empty = all. Matching nothing is an InputError.
-  std::string filter;
-  std::optional<uint64_t> trials;  ///< overrides every scenario's repetitions
-  std::string trial_id;            ///< exactly this trial; empty = all
-  size_t shard_index = 0;          ///< this shard, in [0, shard_count)
-  size_t shard_count = 1;
-};
-
 /// A trial before resolution (cheap: the scheduler resolves it on the worker).
 struct TrialRef {
   size_t scenario = 0;
@@ -112,37 +101,12 @@ struct TrialRef {
   std::string id;
 };
 
-/// The most trials one run, one results folder, may hold: its summary, the gate and merge read
-/// every record into memory (a record is about 2 KB of JSON text and several times that parsed),
-/// so a full folder needs some GB. Larger studies are split into suites or narrowed.
-constexpr uint64_t kMaxTrialsPerRun = 1'000'000;
-
-/// The trials of a suite in canonical order (scenario order, then index), narrowed by the
-/// selection. Sharding takes every shard_count-th trial of the narrowed list. Throws InputError
-/// when the selection holds more than kMaxTrialsPerRun trials, saying how long they would run.
-std::vector<TrialRef> expand_trials(const SuiteSpec& suite, const TrialSelection& selection);
-
-/// Calls `visit` with each trial expand_trials would return, in the same order, holding one at a
-/// time (for listing a suite of any size), and returns how many there were. No limit.
-uint64_t for_each_trial(const SuiteSpec& suite, const TrialSelection& selection,
-                        const std::function<void(const TrialRef&)>& visit);
-
-/// How many trials expand_trials would return, without listing them when no filter names trial
-/// ids (a filter that does is matched id by id, in constant memory).
-uint64_t count_trials(const SuiteSpec& suite, const TrialSelection& selection);
-
 /// "scenario#index".
 std::string trial_id(const std::string& scenario, uint64_t index);
 
 /// Resolves one trial. Throws core::ConfigError when its drawn values break a rule of the
 /// harness-owned blocks (success, metrics, start).
 Trial make_trial(const SuiteSpec& suite, const TrialRef& ref);
-
-/// Shell-style glob (*, ?, [...]).
-bool glob_match(const std::string& pattern, const std::string& text);
-
-/// Parses "I/N" with 0 <= I < N; throws core::InputError.
-std::pair<size_t, size_t> parse_shard(const std::string& text);
 
 /// Hex of core::hash_string.
 std::string hash_hex(const std::string& text);

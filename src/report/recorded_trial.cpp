@@ -8,6 +8,7 @@
 #include "batch/distributions.hpp"
 #include "batch/records.hpp"
 #include "batch/run_context.hpp"
+#include "batch/selection.hpp"
 #include "core/config_reader.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"

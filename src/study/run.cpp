@@ -17,6 +17,7 @@
 #include "batch/records.hpp"
 #include "batch/run_context.hpp"
 #include "batch/scheduler.hpp"
+#include "batch/selection.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/text.hpp"

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "batch/scheduler.hpp"
+#include "batch/selection.hpp"
 #include "batch/suite.hpp"
 #include "batch/trial.hpp"
 

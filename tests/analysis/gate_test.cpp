@@ -477,6 +477,30 @@ TEST_F(GateFiles, BaselineFileKeepsTheTickTimesToPairOn) {
   EXPECT_NEAR(c.numbers["p_value"].get<double>(), 1.0 / 64.0, 1e-15);
 }
 
+// A baseline file's seeds pair the trials; one that is no 64-bit unsigned integer is a damaged
+// file, named with its trial, not a number to convert (1e20 to uint64_t is undefined; the
+// results fuzz target found it).
+TEST_F(GateFiles, BaselineFileWithASeedBeyondTwoToThe64IsRefused) {
+  json baseline = baseline_json(run_of({trials("step", 3, 3)}));
+  for (const json& seed : {json::parse("84114577742317806967"), json(-1), json(2.5), json("7")}) {
+    baseline["trials"][1]["seed"] = seed;
+    write(dir_ / "baseline.json", baseline.dump(1));
+    try {
+      read_gate_run(dir_ / "baseline.json");
+      ADD_FAILURE() << "seed " << seed.dump() << " was read";
+    } catch (const core::FileError& e) {
+      EXPECT_TRUE(contains(e.what(), "trial 'step#1': \"seed\" must be an integer in [0, 2^64)"))
+          << e.what();
+    } catch (const core::InputError& e) {
+      ADD_FAILURE() << "seed " << seed.dump() << ": " << e.what();
+    }
+  }
+  baseline["trials"][1]["seed"] = json::parse("18446744073709551615");  // 2^64 - 1 is a seed
+  write(dir_ / "baseline.json", baseline.dump(1));
+  EXPECT_EQ(read_gate_run(dir_ / "baseline.json").scenarios[0].trial_list[1].seed,
+            18446744073709551615u);
+}
+
 TEST_F(GateFiles, SummaryJsonBaselineIsUnpaired) {
   json summary = baseline_json(run_of({trials("step", 6, 6)}));
   summary.erase("trials");

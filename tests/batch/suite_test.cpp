@@ -6,6 +6,7 @@
 #include <limits>
 #include <set>
 
+#include "batch/selection.hpp"
 #include "core/rng.hpp"
 
 namespace crawlbench::batch {

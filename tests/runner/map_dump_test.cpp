@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "batch/selection.hpp"
 #include "batch/suite.hpp"
 #include "common/command_run.hpp"
 #include "common/files.hpp"

@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 
+#include "batch/selection.hpp"
 #include "batch/suite.hpp"
 #include "core/frames.hpp"
 #include "runner/simulation_runner.hpp"

@@ -23,6 +23,7 @@
 #include "app/run_command.hpp"
 #include "batch/records.hpp"
 #include "batch/scheduler.hpp"
+#include "batch/selection.hpp"
 #include "common/command_run.hpp"
 #include "common/files.hpp"
 #include "core/files.hpp"

@@ -11,6 +11,7 @@
 
 #include "batch/records.hpp"
 #include "batch/scheduler.hpp"
+#include "batch/selection.hpp"
 #include "batch/suite.hpp"
 #include "synthetic_runner.hpp"
 
