@@ -2,4 +2,4 @@
 crawlbench_library(sensors
   SOURCES embree_device.cpp ray_scene.cpp lidar_config.cpp lidar.cpp imu.cpp map_source.cpp
           catalog.cpp sensors_config.cpp
-  DEPS crawlbench::core embree)
+  DEPS crawlbench::core crawlbench::terrain embree)

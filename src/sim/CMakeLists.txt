@@ -1,3 +1,5 @@
 crawlbench_library(sim
-  SOURCES belt_contact.cpp catalog.cpp energy_audit.cpp joint_stop.cpp physics_config.cpp world.cpp
-  DEPS crawlbench::core crawlbench::robot crawlbench::bullet Eigen3::Eigen)
+  SOURCES belt_contact.cpp belt_drive.cpp catalog.cpp energy_audit.cpp joint_servo.cpp joint_stop.cpp physics_config.cpp robot_bodies.cpp
+          terrain_collision.cpp
+          world.cpp
+  DEPS crawlbench::core crawlbench::terrain crawlbench::robot crawlbench::bullet Eigen3::Eigen)

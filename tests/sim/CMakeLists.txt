@@ -7,3 +7,7 @@ crawlbench_test(physics_config_test SOURCES physics_config_test.cpp DEPS crawlbe
 crawlbench_test(energy_audit_test SOURCES energy_audit_test.cpp DEPS crawlbench::sim LABEL integration)
 crawlbench_test(belt_contact_test SOURCES belt_contact_test.cpp DEPS crawlbench::sim LABEL unit)
 crawlbench_test(joint_stop_test SOURCES joint_stop_test.cpp DEPS crawlbench::sim LABEL unit)
+crawlbench_test(terrain_collision_test SOURCES terrain_collision_test.cpp DEPS crawlbench::sim LABEL unit)
+crawlbench_test(joint_servo_test SOURCES joint_servo_test.cpp DEPS crawlbench::sim LABEL unit)
+crawlbench_test(belt_drive_test SOURCES belt_drive_test.cpp DEPS crawlbench::sim LABEL unit)
+crawlbench_test(robot_bodies_test SOURCES robot_bodies_test.cpp DEPS crawlbench::sim LABEL unit)
