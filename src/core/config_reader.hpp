@@ -26,6 +26,10 @@
 
 namespace crawlbench::core {
 
+/// What a YAML node holds, for error messages: "a list", "a map", "nothing" or the scalar in
+/// quotes ("'abc'").
+std::string describe_found(const YAML::Node& node);
+
 /// Where in a file a problem is. Lines and columns count from 1; 0 means unknown.
 struct SourceLocation {
   std::string file;

@@ -20,6 +20,7 @@
 #include "core/error.hpp"
 #include "terrain/course.hpp"
 #include "terrain/mesh_builder.hpp"
+#include "terrain/resting.hpp"
 
 namespace crawlbench::terrain {
 
@@ -28,261 +29,25 @@ using core::Vec3;
 
 namespace {
 
+using resting::bounds_overlap;
+using resting::Contacts;
+using resting::contacts_of;
+using resting::Convex;
+using resting::Edge;
+using resting::for_each_arrangement_point;
+using resting::hull_2d;
+using resting::is_stable;
+using resting::kContactTolerance;
+using resting::kVertical;
+using resting::lift_onto;
+using resting::stability_margin;
+using resting::Plane;
+using resting::update_bounds;
+
 constexpr double kCoverageCell = 0.02;  // m: raster on which coverage is counted
-constexpr double kInsideSlack = 1e-9;   // m
-constexpr double kVertical = 1e-12;     // |n_z| below this: a vertical face
-// A gap below this is a contact, m.
-constexpr double kContactTolerance = 0.002;
-// A contact supports only if its normal is within 60 deg of vertical (n_z >= cos 60): a piece
-// leaning on a steep side face or edge would slide off it.
-constexpr double kSupportUp = 0.5;
-// Stability margin: the centre of mass lies this far inside the hull of the contacts seen from
-// above, at least kMinMargin and at least what a tilt of kTipAngle takes to carry it over the
-// hull's edge (height of the centre of mass above the contacts x tan(kTipAngle)).
-constexpr double kMinMargin = 0.002;  // m
-const double kTanTipAngle = std::tan(core::deg_to_rad(8.0));
 // Pattern search over the tilt: first step tilt_max / 2, halved until below this.
 constexpr double kMinStep = core::deg_to_rad(0.2);  // rad
 constexpr int kMaxEvaluations = 400;
-
-using Edge = std::pair<uint32_t, uint32_t>;
-
-struct Plane {
-  Vec3 n;    // outward unit normal
-  double d;  // n . x <= d inside
-};
-
-// A convex piece in some pose: its vertices, its edges (between two different faces; the
-// diagonals of flat faces are left out) and its face planes.
-struct Convex {
-  std::vector<Vec3> vertices;
-  std::vector<Edge> edges;
-  std::vector<Plane> planes;
-  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;  // x-y bounds
-  double z0 = 0, z1 = 0;                  // z bounds
-  bool loose = false;
-};
-
-void update_bounds(Convex& c) {
-  c.x0 = c.y0 = c.z0 = std::numeric_limits<double>::infinity();
-  c.x1 = c.y1 = c.z1 = -c.x0;
-  for (const Vec3& v : c.vertices) {
-    c.x0 = std::min(c.x0, v.x());
-    c.x1 = std::max(c.x1, v.x());
-    c.y0 = std::min(c.y0, v.y());
-    c.y1 = std::max(c.y1, v.y());
-    c.z0 = std::min(c.z0, v.z());
-    c.z1 = std::max(c.z1, v.z());
-  }
-}
-
-bool bounds_overlap(const Convex& a, const Convex& b) {
-  return a.x1 >= b.x0 && a.x0 <= b.x1 && a.y1 >= b.y0 && a.y0 <= b.y1;
-}
-
-// The z range [lo, hi] of the vertical line through (x, y) inside the convex piece; false if
-// the line misses it.
-bool column(const Convex& c, double x, double y, double& lo, double& hi) {
-  lo = -std::numeric_limits<double>::infinity();
-  hi = std::numeric_limits<double>::infinity();
-  for (const Plane& p : c.planes) {
-    const double rhs = p.d - p.n.x() * x - p.n.y() * y;
-    if (p.n.z() > kVertical) {
-      hi = std::min(hi, rhs / p.n.z());
-    } else if (p.n.z() < -kVertical) {
-      lo = std::max(lo, rhs / p.n.z());
-    } else if (rhs < -kInsideSlack) {
-      return false;
-    }
-  }
-  return lo <= hi + kInsideSlack;
-}
-
-// Where the x-y projections of segments a-b and c-d cross: the parameters (t along a-b, u along
-// c-d), both in [0, 1]; none when they are parallel or do not meet.
-std::optional<std::pair<double, double>> crossing_xy(const Vec3& a, const Vec3& b, const Vec3& c,
-                                                     const Vec3& d) {
-  const double r_x = b.x() - a.x(), r_y = b.y() - a.y();
-  const double s_x = d.x() - c.x(), s_y = d.y() - c.y();
-  const double denom = r_x * s_y - r_y * s_x;
-  if (std::abs(denom) < 1e-14) return std::nullopt;
-  const double w_x = c.x() - a.x(), w_y = c.y() - a.y();
-  const double t = (w_x * s_y - w_y * s_x) / denom;
-  if (t < 0 || t > 1) return std::nullopt;
-  const double u = (w_x * r_y - w_y * r_x) / denom;
-  if (u < 0 || u > 1) return std::nullopt;
-  return std::pair{t, u};
-}
-
-// As column, and the vertical components of the (unit) normals of the faces that bound the
-// line there: up_lo of the bottom face (pointing down, so up_lo = -n_z), up_hi of the top face.
-// Where two faces meet (an edge, a vertex) the flatter counts.
-bool column_normals(const Convex& c, double x, double y, double& lo, double& hi, double& up_lo,
-                    double& up_hi) {
-  lo = -std::numeric_limits<double>::infinity();
-  hi = std::numeric_limits<double>::infinity();
-  up_lo = up_hi = 0.0;
-  for (const Plane& p : c.planes) {
-    const double rhs = p.d - p.n.x() * x - p.n.y() * y;
-    if (p.n.z() > kVertical) {
-      const double z = rhs / p.n.z();
-      if (z < hi - 1e-12 || (z <= hi + 1e-12 && p.n.z() > up_hi)) {
-        hi = std::min(hi, z);
-        up_hi = p.n.z();
-      }
-    } else if (p.n.z() < -kVertical) {
-      const double z = rhs / p.n.z();
-      if (z > lo + 1e-12 || (z >= lo - 1e-12 && -p.n.z() > up_lo)) {
-        lo = std::max(lo, z);
-        up_lo = -p.n.z();
-      }
-    } else if (rhs < -kInsideSlack) {
-      return false;
-    }
-  }
-  return lo <= hi + kInsideSlack;
-}
-
-// Visits the vertices of the arrangement of the projected edges of P (above) and Q (below)
-// where both have surface: a vertex of one piece over or under the other, or a crossing of two
-// edges. visit(x, y, z_P, z_Q, up) gets P's bottom and Q's top there (at an edge crossing the
-// two edges' heights, which bound the gap from above) and the vertical component of the unit
-// normal a contact there would have (of the face touched, or across two crossing edges). The
-// difference of a concave and a convex piecewise-linear function (bottom of P minus top of Q)
-// has its extremes at such points.
-template <class Visit>
-void for_each_arrangement_point(const Convex& P, const Convex& Q, Visit&& visit) {
-  double lo, hi, up_lo, up_hi;
-  for (const Vec3& v : Q.vertices) {
-    if (v.x() < P.x0 || v.x() > P.x1 || v.y() < P.y0 || v.y() > P.y1) continue;
-    if (column_normals(P, v.x(), v.y(), lo, hi, up_lo, up_hi)) {
-      visit(v.x(), v.y(), lo, v.z(), up_lo);
-    }
-  }
-  for (const Vec3& u : P.vertices) {
-    if (u.x() < Q.x0 || u.x() > Q.x1 || u.y() < Q.y0 || u.y() > Q.y1) continue;
-    if (column_normals(Q, u.x(), u.y(), lo, hi, up_lo, up_hi)) {
-      visit(u.x(), u.y(), u.z(), hi, up_hi);
-    }
-  }
-  for (const auto& [qa, qb] : Q.edges) {
-    const Vec3& a = Q.vertices[qa];
-    const Vec3& b = Q.vertices[qb];
-    if (std::max(a.x(), b.x()) < P.x0 || std::min(a.x(), b.x()) > P.x1 ||
-        std::max(a.y(), b.y()) < P.y0 || std::min(a.y(), b.y()) > P.y1) {
-      continue;
-    }
-    for (const auto& [pa, pb] : P.edges) {
-      const Vec3& c = P.vertices[pa];
-      const Vec3& d = P.vertices[pb];
-      const auto crossing = crossing_xy(a, b, c, d);
-      if (!crossing) continue;
-      const auto [t, u] = *crossing;
-      const Vec3 n = (b - a).cross(d - c);
-      visit(a.x() + t * (b.x() - a.x()), a.y() + t * (b.y() - a.y()), c.z() + u * (d.z() - c.z()),
-            a.z() + t * (b.z() - a.z()), std::abs(n.z()) / n.norm());
-    }
-  }
-}
-
-// How far P must be raised so that it rests on Q (the largest top_Q - bottom_P over the
-// overlap of their projections, at the points for_each_arrangement_point visits), or `best` if
-// that is larger: candidates that cannot beat `best` are skipped.
-double lift_onto(const Convex& P, const Convex& Q, double best) {
-  double lo, hi;
-  for (const Vec3& v : Q.vertices) {
-    if (v.z() - P.z0 <= best) continue;
-    if (v.x() < P.x0 || v.x() > P.x1 || v.y() < P.y0 || v.y() > P.y1) continue;
-    if (column(P, v.x(), v.y(), lo, hi)) best = std::max(best, v.z() - lo);
-  }
-  for (const Vec3& u : P.vertices) {
-    if (Q.z1 - u.z() <= best) continue;
-    if (u.x() < Q.x0 || u.x() > Q.x1 || u.y() < Q.y0 || u.y() > Q.y1) continue;
-    if (column(Q, u.x(), u.y(), lo, hi)) best = std::max(best, hi - u.z());
-  }
-  // P's edges that can matter: over Q's bounds and low enough to beat `best`.
-  constexpr size_t kMaxEdges = 64;
-  std::array<uint32_t, kMaxEdges> near_edges;
-  size_t n_near = 0;
-  for (size_t k = 0; k < P.edges.size() && n_near < kMaxEdges; ++k) {
-    const Vec3& c = P.vertices[P.edges[k].first];
-    const Vec3& d = P.vertices[P.edges[k].second];
-    if (Q.z1 - std::min(c.z(), d.z()) <= best) continue;
-    if (std::max(c.x(), d.x()) < Q.x0 || std::min(c.x(), d.x()) > Q.x1 ||
-        std::max(c.y(), d.y()) < Q.y0 || std::min(c.y(), d.y()) > Q.y1) {
-      continue;
-    }
-    near_edges[n_near++] = static_cast<uint32_t>(k);
-  }
-  const bool all_edges = P.edges.size() > kMaxEdges;  // never for rubble shapes
-  const size_t n_edges = all_edges ? P.edges.size() : n_near;
-  for (const auto& [qa, qb] : Q.edges) {
-    const Vec3& a = Q.vertices[qa];
-    const Vec3& b = Q.vertices[qb];
-    if (std::max(a.z(), b.z()) - P.z0 <= best) continue;
-    if (std::max(a.x(), b.x()) < P.x0 || std::min(a.x(), b.x()) > P.x1 ||
-        std::max(a.y(), b.y()) < P.y0 || std::min(a.y(), b.y()) > P.y1) {
-      continue;
-    }
-    for (size_t k = 0; k < n_edges; ++k) {
-      const auto& [pa, pb] = P.edges[all_edges ? k : near_edges[k]];
-      const Vec3& c = P.vertices[pa];
-      const Vec3& d = P.vertices[pb];
-      if (std::max(a.z(), b.z()) - std::min(c.z(), d.z()) <= best) continue;
-      const auto crossing = crossing_xy(a, b, c, d);
-      if (!crossing) continue;
-      const auto [t, u] = *crossing;
-      best = std::max(best, (a.z() + t * (b.z() - a.z())) - (c.z() + u * (d.z() - c.z())));
-    }
-  }
-  return best;
-}
-
-// Convex hull of points in x-y (Andrew's monotone chain), counter-clockwise, without collinear
-// points.
-std::vector<Vec2> hull_2d(std::vector<Vec2> p) {
-  if (p.size() < 3) return p;
-  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  std::vector<Vec2> h(2 * p.size());
-  size_t k = 0;
-  const auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k > 0 ? k - 1 : 0);
-  return h;
-}
-
-// The smallest signed distance from q to the edges of a counter-clockwise convex polygon
-// (> 0 inside); -inf for fewer than 3 corners.
-double inside_distance(const std::vector<Vec2>& hull, const Vec2& q) {
-  if (hull.size() < 3) return -std::numeric_limits<double>::infinity();
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t k = 0; k < hull.size(); ++k) {
-    const Vec2& a = hull[k];
-    const Vec2& b = hull[(k + 1) % hull.size()];
-    const Vec2 e = b - a;
-    const double length = e.norm();
-    if (length < 1e-12) continue;
-    best = std::min(best, (e.x() * (q.y() - a.y()) - e.y() * (q.x() - a.x())) / length);
-  }
-  return best;
-}
-
-// The margin by which the centre of mass must lie inside its support: kMinMargin, and at least
-// what keeps it from tipping over when tilted by the tip angle.
-double stability_margin(double height_above_support) {
-  return std::max(kMinMargin, std::max(0.0, height_above_support) * kTanTipAngle);
-}
 
 // One random piece in its own frame (about the origin; z is its thickness), before it is laid
 // on a face.
@@ -446,52 +211,6 @@ void place(const Shape& s, const core::Mat3& R, const Vec3& c, Convex& P) {
     P.planes[i] = {n, s.planes[i].d + n.dot(c)};
   }
   update_bounds(P);
-}
-
-// Where a piece touches what lies below it: the contact points (on the piece), whether it
-// touches the ground and which earlier pieces it touches.
-struct Contacts {
-  std::vector<Vec3> points;
-  bool ground = false;
-  std::vector<size_t> pieces;
-};
-
-// static_only: leave the loose pieces out (what holds up a static piece).
-Contacts contacts_of(const Convex& P, const std::vector<Convex>& placed,
-                     const std::vector<size_t>& near, bool static_only) {
-  Contacts c;
-  for (const Vec3& u : P.vertices) {
-    if (u.z() < kContactTolerance) {
-      c.points.push_back(u);
-      c.ground = true;
-    }
-  }
-  for (size_t q : near) {
-    const Convex& Q = placed[q];
-    if ((static_only && Q.loose) || !bounds_overlap(P, Q)) continue;
-    bool touches = false;
-    for_each_arrangement_point(P, Q, [&](double x, double y, double z_p, double z_q, double up) {
-      if (z_p - z_q < kContactTolerance && up >= kSupportUp) {
-        c.points.emplace_back(x, y, z_p);
-        touches = true;
-      }
-    });
-    if (touches) c.pieces.push_back(q);
-  }
-  return c;
-}
-
-// Whether the centre of mass c is over the hull of the contacts, with the stability margin.
-bool is_stable(const Contacts& contacts, const Vec3& c) {
-  if (contacts.points.size() < 3) return false;
-  std::vector<Vec2> xy;
-  double z = 0.0;
-  for (const Vec3& p : contacts.points) {
-    xy.emplace_back(p.x(), p.y());
-    z += p.z();
-  }
-  z /= static_cast<double>(contacts.points.size());
-  return inside_distance(hull_2d(std::move(xy)), Vec2(c.x(), c.y())) >= stability_margin(c.z() - z);
 }
 
 }  // namespace

@@ -6,3 +6,5 @@ crawlbench_test(rubble_test SOURCES rubble_test.cpp DEPS crawlbench::terrain)
 crawlbench_test(mesh_file_test SOURCES mesh_file_test.cpp DEPS crawlbench::terrain PNG::PNG)
 crawlbench_test(library_test SOURCES library_test.cpp DEPS crawlbench::terrain)
 crawlbench_test(mesh_export_test SOURCES mesh_export_test.cpp DEPS crawlbench::terrain)
+# The geometry of a rubble piece at rest, on hand-made boxes.
+crawlbench_test(resting_test SOURCES resting_test.cpp DEPS crawlbench::terrain)

@@ -11,6 +11,7 @@
 #include "terrain/course.hpp"
 #include "terrain/library.hpp"
 #include "terrain/mesh_builder.hpp"
+#include "terrain/resting.hpp"
 #include "terrain/terrain_spec.hpp"
 
 namespace crawlbench::terrain {
@@ -248,29 +249,6 @@ Vec3 centroid_of(const TerrainMesh& mesh, const std::vector<size_t>& tris) {
   return moment / volume;
 }
 
-// Convex hull in x-y (monotone chain), counter-clockwise.
-std::vector<Vec2> hull_of(std::vector<Vec2> p) {
-  if (p.size() < 3) return p;
-  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  const auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  std::vector<Vec2> h(2 * p.size());
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
-}
-
 // How a piece rests: its contacts with what lies below it (points where the gap between its
 // underside and a surface below is under 3 mm), found independently of the generator: points
 // every 2 mm along its edges on its underside over the other parts, and the vertices of the
@@ -362,7 +340,7 @@ Rest rest_of(const TerrainMesh& mesh, const std::vector<Part>& parts, size_t p, 
     z += c.z();
   }
   r.height = r.contacts.empty() ? 0.0 : r.centroid.z() - z / r.contacts.size();
-  const std::vector<Vec2> hull = hull_of(xy);
+  const std::vector<Vec2> hull = resting::hull_2d(xy);  // tested on its own: resting_test
   r.inside = -1.0;
   if (hull.size() >= 3) {
     // Width: the smallest extent across any hull edge; inside: the distance to the nearest edge.
