@@ -21,6 +21,7 @@
 #include "batch/scheduler.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
+#include "distributed/mpi_messages.hpp"
 
 namespace crawlbench::distributed {
 
@@ -28,15 +29,12 @@ using batch::default_jobs;
 using batch::FinishedCallback;
 using batch::FinishedTrial;
 using batch::read_suite_file;
-using batch::record_line;
 using batch::run_one_trial;
 using batch::RunnerFactory;
 using batch::SchedulerOptions;
 using batch::SuiteReadOptions;
 using batch::SuiteSpec;
 using batch::to_string;
-using batch::trajectory_from_json;
-using batch::trajectory_to_json;
 using batch::trial_id;
 using batch::TrialRef;
 using batch::TrialRunner;
@@ -49,17 +47,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-// Point-to-point tags. Rank 0 broadcasts the setup; everything else is one of these.
-constexpr int kTagRequest = 1;  // rank -> 0: int32, idle slots wanting trials
-constexpr int kTagAssign = 2;   // 0 -> rank: uint64 pairs (scenario, index); none = no more work
-constexpr int kTagResult = 3;   // rank -> 0: "scenario index\n" + record line + trajectory JSON
-constexpr int kTagBye = 4;      // rank -> 0: int64, trials this rank ran; it sends nothing more
-constexpr int kTagFailed = 5;   // rank -> 0: text; the rank cannot run trials (and says why)
-
-// At most this many trials in one assignment: keeps the message small enough to be sent
-// eagerly (MPI_Send returns at once), so rank 0 never blocks on a rank that is sending.
-constexpr size_t kMaxAssign = 64;
 
 /// How long a main thread waits for a local trial to finish before it polls MPI again: short
 /// right after something happened (a rank waiting for its next trial waits for this), doubling
@@ -82,124 +69,10 @@ class PollBackoff {
 std::atomic<int> g_terminate_signal{0};
 extern "C" void on_terminate(int sig) { g_terminate_signal.store(sig); }
 
-void check_mpi(int code, const char* what) {
-  if (code == MPI_SUCCESS) return;
-  char text[MPI_MAX_ERROR_STRING];
-  int length = 0;
-  MPI_Error_string(code, text, &length);
-  throw std::runtime_error(std::string(what) + " failed: " + std::string(text, length));
-}
-
-/// MPI for the lifetime of the object (if nobody initialised it before).
-class MpiSession {
- public:
-  MpiSession() {
-    int initialised = 0;
-    MPI_Initialized(&initialised);
-    if (!initialised) {
-      int provided = 0;
-      // FUNNELED: only the main thread calls MPI; the trial threads never do. Debian's
-      // OpenMPI 4.1.4 provides up to MPI_THREAD_MULTIPLE, which this does not need.
-      check_mpi(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided),
-                "MPI_Init_thread");
-      owner_ = true;
-      if (provided < MPI_THREAD_FUNNELED) {
-        throw std::runtime_error("the MPI library provides thread level " +
-                                 std::to_string(provided) +
-                                 ", crawlbench --mpi needs MPI_THREAD_FUNNELED");
-      }
-    }
-    // Errors come back as codes (check_mpi throws), so that rank 0 can say what was in flight
-    // before the job ends, instead of MPI aborting inside the call.
-    MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-    MPI_Comm_size(MPI_COMM_WORLD, &size_);
-  }
-  ~MpiSession() {
-    if (owner_) MPI_Finalize();
-  }
-  MpiSession(const MpiSession&) = delete;
-  MpiSession& operator=(const MpiSession&) = delete;
-  int rank() const { return rank_; }
-  int size() const { return size_; }
-
- private:
-  bool owner_ = false;
-  int rank_ = 0, size_ = 1;
-};
-
 double thread_cpu_seconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-void broadcast_text(std::string& text, int rank) {
-  uint64_t size = text.size();
-  check_mpi(MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "MPI_Bcast");
-  if (rank != 0) text.resize(size);
-  check_mpi(MPI_Bcast(text.data(), static_cast<int>(size), MPI_CHAR, 0, MPI_COMM_WORLD),
-            "MPI_Bcast");
-}
-
-void send_text(const std::string& text, int to, int tag) {
-  check_mpi(MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD),
-            "MPI_Send");
-}
-
-std::string receive_text(const MPI_Status& status) {
-  int count = 0;
-  MPI_Get_count(&status, MPI_CHAR, &count);
-  std::string text(static_cast<size_t>(count), '\0');
-  check_mpi(MPI_Recv(text.data(), count, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG,
-                     MPI_COMM_WORLD, MPI_STATUS_IGNORE),
-            "MPI_Recv");
-  return text;
-}
-
-template <typename T>
-T receive_value(const MPI_Status& status, MPI_Datatype type) {
-  T value{};
-  check_mpi(MPI_Recv(&value, 1, type, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD,
-                     MPI_STATUS_IGNORE),
-            "MPI_Recv");
-  return value;
-}
-
-/// A trial as it travels: "scenario index\n", then (unless it was cancelled) its record line
-/// exactly as trials.jsonl holds it, then its trajectory as JSON rows (when recorded).
-std::string encode_result(const TrialRef& ref, const std::optional<FinishedTrial>& done) {
-  std::string text = std::to_string(ref.scenario) + " " + std::to_string(ref.index) + "\n";
-  if (!done) return text;
-  text += record_line(done->record);
-  if (!done->trajectory.empty()) {
-    text +=
-        trajectory_to_json(done->trajectory).dump(-1, ' ', false, json::error_handler_t::replace);
-  }
-  return text;
-}
-
-struct DecodedResult {
-  size_t scenario = 0;
-  uint64_t index = 0;
-  std::optional<FinishedTrial> done;  ///< empty: the trial was cancelled on its rank
-};
-
-DecodedResult decode_result(const std::string& text) {
-  DecodedResult r;
-  const size_t head_end = text.find('\n');
-  if (head_end == std::string::npos) throw std::runtime_error("malformed MPI result message");
-  std::istringstream head(text.substr(0, head_end));
-  head >> r.scenario >> r.index;
-  if (head_end + 1 == text.size()) return r;
-  const size_t line_end = text.find('\n', head_end + 1);
-  if (line_end == std::string::npos) throw std::runtime_error("malformed MPI result record");
-  FinishedTrial done;
-  done.record = json::parse(text.substr(head_end + 1, line_end - head_end - 1));
-  if (line_end + 1 < text.size())
-    done.trajectory = trajectory_from_json(json::parse(text.substr(line_end + 1)));
-  r.done = std::move(done);
-  return r;
 }
 
 /// A rank's -j trial threads. The main thread submits trials and collects what finished;

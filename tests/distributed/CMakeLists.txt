@@ -17,3 +17,8 @@ if(TARGET crawlbench_distributed)
     CRAWLBENCH_MPIRUN="${MPIEXEC_EXECUTABLE}")
   add_dependencies(mpi_run_test synthetic_crawlbench)
 endif()
+
+# A finished trial's message between ranks, encoded and decoded without MPI running.
+if(TARGET crawlbench_distributed)
+  crawlbench_test(mpi_messages_test SOURCES mpi_messages_test.cpp DEPS crawlbench::distributed)
+endif()
