@@ -40,8 +40,8 @@ using resting::is_stable;
 using resting::kContactTolerance;
 using resting::kVertical;
 using resting::lift_onto;
-using resting::stability_margin;
 using resting::Plane;
+using resting::stability_margin;
 using resting::update_bounds;
 
 constexpr double kCoverageCell = 0.02;  // m: raster on which coverage is counted
