@@ -1,5 +1,6 @@
 #include "sensors/embree_device.hpp"
 
+#include <embree3/rtcore.h>
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 

@@ -3,10 +3,13 @@
 /// the harness) and share it, by std::shared_ptr, with every world's RayScene; it is released
 /// when the last scene using it is gone. Not a singleton: whoever needs one is handed one.
 
-#include <embree3/rtcore.h>
-
 #include <memory>
 #include <string>
+
+// Embree's device handle is a pointer to this incomplete type (RTCDevice in embree3/rtcore.h);
+// declared here so that holding a device does not bring Embree's headers into every layer
+// that starts a trial.
+struct RTCDeviceTy;
 
 namespace crawlbench::sensors {
 
@@ -19,13 +22,14 @@ class EmbreeDevice {
   EmbreeDevice(const EmbreeDevice&) = delete;
   EmbreeDevice& operator=(const EmbreeDevice&) = delete;
 
-  RTCDevice get() const { return device_; }
+  /// Embree's RTCDevice (the same pointer type).
+  RTCDeviceTy* get() const { return device_; }
 
   /// Throws std::runtime_error naming `what` if Embree reported an error since the last check.
   void check(const char* what) const;
 
  private:
-  RTCDevice device_ = nullptr;
+  RTCDeviceTy* device_ = nullptr;
 };
 
 /// Convenience for the common case: a new device with default configuration, ready to share.
