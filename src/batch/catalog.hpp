@@ -1,5 +1,5 @@
 #pragma once
-/// What the harness offers by name, for `crawlbench list`: parameter distributions, outcomes
+/// What batch offers by name, for `crawlbench list`: parameter distributions, outcomes
 /// and trajectory recording modes.
 
 #include "core/catalog.hpp"

@@ -163,7 +163,7 @@ struct TrialMetrics {
   /// The controller's map reads that found no data (off the map or an empty cell), which the
   /// paper's equations take as level ground: how many, and their share of all its reads. Only
   /// for built-in map controllers (kanazawa2025: the 9 reads of Eqs. 13-14 a tick); absent for
-  /// controllers whose reads the harness cannot see.
+  /// controllers whose reads the runner cannot see.
   int64_t map_missing_reads = 0;
   std::optional<double> map_missing_read_share;
   size_t steps = 0;

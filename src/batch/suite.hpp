@@ -105,7 +105,7 @@ struct TrialRef {
 std::string trial_id(const std::string& scenario, uint64_t index);
 
 /// Resolves one trial. Throws core::ConfigError when its drawn values break a rule of the
-/// harness-owned blocks (success, metrics, start).
+/// batch-owned blocks (success, metrics, start).
 Trial make_trial(const SuiteSpec& suite, const TrialRef& ref);
 
 /// Hex of core::hash_string.

@@ -1,10 +1,10 @@
 #pragma once
 /// One trial of a suite and the interface that runs it.
 ///
-/// The harness expands a suite into Trials (each a self-contained, distribution-free YAML
+/// Batch expands a suite into Trials (each a self-contained, distribution-free YAML
 /// document plus its seed), hands each to a TrialRunner on a worker thread (or in a worker
 /// process with --isolate) and records the TrialResult. The physics runner (sim + sensors +
-/// control) implements TrialRunner; the harness knows nothing of Bullet or Embree.
+/// control) implements TrialRunner; batch knows nothing of Bullet or Embree.
 
 #include <yaml-cpp/yaml.h>
 
@@ -59,7 +59,7 @@ struct Trial {
   std::string scenario_hash;               ///< hex FNV-1a of resolved_yaml: identifies what was run
   std::vector<ParameterValue> parameters;  ///< every randomised or swept value, by key path
   std::shared_ptr<const KeyLocations> key_locations;  ///< of its scenario; may be null
-  // Harness-owned blocks, already read strictly from `resolved`:
+  // Batch-owned blocks, already read strictly from `resolved`:
   SuccessCriteria success;
   MetricsConfig metrics;
   StartPose start;

@@ -1,6 +1,6 @@
 #pragma once
 /// Velocity command sources: what drives the robot's belts, like an operator or a path
-/// follower would (§4.1). The harness asks one every control tick, giving the time and its
+/// follower would (§4.1). The physics trial asks one every control tick, giving the time and its
 /// odometry estimate X_WR (never ground truth unless it chooses an ideal odometry).
 
 #include <memory>

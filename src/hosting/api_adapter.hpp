@@ -15,7 +15,7 @@
 namespace crawlbench::hosting {
 
 /// A controller failed during a trial (a plugin threw, an external process died, hung or
-/// answered garbage, an output was not finite). The harness ends that trial as `error` with
+/// answered garbage, an output was not finite). The runner ends that trial as `error` with
 /// what() as its message; other trials go on.
 class ControllerError : public std::runtime_error {
  public:
@@ -68,7 +68,7 @@ class ElevationMapBuilder {
 };
 
 /// A built-in controller (control::FlipperController) behind the public API, so that the
-/// harness drives every controller the same way. The cloud is copied into a buffer reused
+/// runner drives every controller the same way. The cloud is copied into a buffer reused
 /// across ticks (the built-ins take core::PointCloud); the control bench measures the cost.
 class BuiltinController final : public api::Controller {
  public:

@@ -24,7 +24,7 @@ struct ExternalSpec {
   ElevationMapParams elevation_map;  ///< `elevation_map:`, for a child that asks for the grid
   double tick_timeout_s = 1.0;       ///< longest wait for one reply (tick or reset), s, in (0, 600]
   double startup_timeout_s = 10.0;   ///< longest wait for the `hello` reply, s, in (0, 600]
-  /// The child's working directory (the harness sets the suite's folder); empty = ours.
+  /// The child's working directory (the runner sets the suite's folder); empty = ours.
   std::filesystem::path working_directory;
 };
 /// Reads `command`, `params`, `tick_timeout_s`, `startup_timeout_s` (and accepts `kind`).

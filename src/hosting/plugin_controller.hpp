@@ -14,7 +14,7 @@ namespace crawlbench::hosting {
 
 /// `controller: {plugin: PATH, params: {...}}`.
 struct PluginSpec {
-  std::filesystem::path path;  ///< the shared library; the harness resolves it like data paths
+  std::filesystem::path path;  ///< the shared library; the runner resolves it like data paths
   ControllerParams params;
   ElevationMapParams elevation_map;  ///< `elevation_map:`, for a plugin that asks for the grid
 };

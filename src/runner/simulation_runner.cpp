@@ -86,7 +86,7 @@ RobotChoice read_robot_choice(const core::ConfigNode& node) {
 
 TrialSetup read_setup(const core::ConfigNode& root) {
   TrialSetup setup;
-  // Blocks the harness itself has read already.
+  // Blocks batch has read already (make_trial).
   for (const char* key : {"meta", "success", "metrics", "start"}) root.allow(key);
   setup.robot = read_robot_choice(root.child("robot"));
   if (root.require("terrain")) setup.terrain = terrain::read_terrain_spec(root.child("terrain"));

@@ -34,7 +34,7 @@ struct TickView {
   const api::TickInput& input;    ///< what the controller was given
   const api::TickOutput& output;  ///< what it answered
   /// A built-in controller's full output (map layers, flipper searches, pose target); null
-  /// for plugins and external controllers, whose internals the harness cannot see.
+  /// for plugins and external controllers, whose internals the runner cannot see.
   const control::ControlOutput* builtin = nullptr;
   /// The last physics step before the tick (contacts included); time 0 and no contacts at the
   /// first tick.

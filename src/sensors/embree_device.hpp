@@ -1,7 +1,7 @@
 #pragma once
-/// The one Embree device of a process: an owning wrapper around RTCDevice. Create one (e.g. in
-/// the harness) and share it, by std::shared_ptr, with every world's RayScene; it is released
-/// when the last scene using it is gone. Not a singleton: whoever needs one is handed one.
+/// The one Embree device of a process: an owning wrapper around RTCDevice. Create one (the
+/// physics trial does) and share it, by std::shared_ptr, with every world's RayScene; it is
+/// released when the last scene using it is gone. Not a singleton: whoever needs one is handed one.
 
 #include <memory>
 #include <string>

@@ -9,7 +9,7 @@
 /// course for at least 3 m, and a ground plane at z = 0 (the lowest level of the course)
 /// extends at least 3 m beyond all of it. Levels: a course that goes down (step down, stairs
 /// down, a gap) is raised so that its lowest level is z = 0, and the start is then higher.
-/// Parameters are concrete numbers: the harness samples any distribution before reading.
+/// Parameters are concrete numbers: batch samples any distribution before reading.
 
 #include <optional>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 /// A TEST DOUBLE, not physics: fabricates a deterministic trajectory from a trial's seed and
-/// its resolved YAML, so the harness (scheduler, outputs, resume, shards, isolation) can be
-/// tested without the simulator. It reads:
+/// its resolved YAML, so the batch and study layers (scheduler, outputs, resume, shards, isolation)
+/// can be tested without the simulator. It reads:
 ///   terrain.height_m      obstacle height at x = 1 m (default 0.2)
 ///   terrain.behaviour     normal | throw | nan | diverge | hang (polls the
 ///                         context) | spin (never polls) | segv (default normal)

@@ -1,6 +1,6 @@
-// The harness end to end with the synthetic test runner (no physics): determinism across -j
-// and shards, resume after SIGKILL, SIGINT, errors that do not stop the batch, isolation, and
-// real faults: a full file system, SIGKILL during a file write, two runs in one folder.
+// The batch and study layers end to end with the synthetic test runner (no physics): determinism
+// across -j and shards, resume after SIGKILL, SIGINT, errors that do not stop the batch, isolation,
+// and real faults: a full file system, SIGKILL during a file write, two runs in one folder.
 
 #include "study/run.hpp"
 
