@@ -10,15 +10,13 @@ namespace crawlbench::hosting {
 using Clock = ChildProcess::Clock;
 
 /// A worker's child between trials: its process, which command and folder it runs (the pool's
-/// key), and what it asked for in its `hello`.
+/// key), and what it said in its `hello`.
 struct ExternalProcess {
   ExternalProcess(const ExternalSpec& spec, std::string pool_key)
       : child(spec.command, spec.working_directory), key(std::move(pool_key)) {}
   ChildProcess child;
   std::string key;
-  std::string name = "external";
-  bool wants_cloud = false;
-  bool wants_map = false;
+  HelloReply hello;
 };
 
 namespace {
@@ -78,19 +76,15 @@ ExternalController::ExternalController(ExternalSpec spec) : spec_(std::move(spec
         "{\"type\":\"hello\",\"protocol\":" + std::to_string(kExternalProtocolVersion) +
         ",\"api_version\":" + std::to_string(api::kControllerApiVersion) + "}\n";
     const std::string line = request(hello, spec_.startup_timeout_s, "hello");
-    HelloReply hello_reply;
     try {
-      hello_reply = parse_hello_reply(line);
+      process_->hello = parse_hello_reply(line);
     } catch (const ExternalReplyError& e) {
       fail(e.what());
     }
-    process_->name = hello_reply.name;
-    process_->wants_cloud = hello_reply.wants_cloud;
-    process_->wants_map = hello_reply.wants_map;
   }
-  name_ = process_->name;
-  wants_cloud_ = process_->wants_cloud;
-  if (process_->wants_map) map_builder_.emplace(spec_.elevation_map);
+  name_ = process_->hello.name;
+  wants_cloud_ = process_->hello.wants_cloud;
+  if (process_->hello.wants_map) map_builder_.emplace(spec_.elevation_map);
 }
 
 ExternalController::~ExternalController() {

@@ -95,6 +95,13 @@ std::string layer_of_path(const std::string& path) {
   return rest.substr(0, rest.find('/'));
 }
 
+/// "a, b, c".
+std::string comma_list(const std::set<std::string>& names) {
+  std::string text;
+  for (const std::string& n : names) text += (text.empty() ? "" : ", ") + n;
+  return text;
+}
+
 /// Every violation of the rule in `files`, one line each ("file:line: what"). CMakeLists.txt
 /// files are read for their crawlbench:: targets, everything else for its #include lines.
 std::vector<std::string> find_violations(const std::vector<SourceFile>& files) {
@@ -146,15 +153,7 @@ std::vector<std::string> find_violations(const std::vector<SourceFile>& files) {
         for (const LibraryRule& rule : library_rules()) {
           if (std::regex_search(header, rule.header) && !rule.layers.count(layer)) {
             out.push_back(where + layer + " includes <" + header + "> (" + rule.library +
-                          " belongs to " +
-                          [&rule] {
-                            std::string names;
-                            for (const std::string& l : rule.layers) {
-                              names += (names.empty() ? "" : ", ") + l;
-                            }
-                            return names;
-                          }() +
-                          ")");
+                          " belongs to " + comma_list(rule.layers) + ")");
           }
         }
       }

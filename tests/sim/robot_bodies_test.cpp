@@ -9,19 +9,14 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "empty_world.hpp"
 #include "robot/robot_model.hpp"
 #include "sim/bullet_convert.hpp"
 
 namespace crawlbench::sim {
 namespace {
 
-struct EmptyWorld {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-};
+using testing::EmptyWorld;
 
 std::string inertial(double mass_kg, const std::string& xyz = "0 0 0") {
   return "<inertial><origin xyz=\"" + xyz + "\"/><mass value=\"" + std::to_string(mass_kg) +

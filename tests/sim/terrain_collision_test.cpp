@@ -9,19 +9,13 @@
 #include <memory>
 
 #include "core/error.hpp"
+#include "empty_world.hpp"
 #include "sim/bullet_convert.hpp"
 
 namespace crawlbench::sim {
 namespace {
 
-/// A dynamics world with nothing in it, as World builds one (the solver is irrelevant here).
-struct EmptyWorld {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-};
+using testing::EmptyWorld;
 
 /// Two triangles over the unit square [0,1]² whose shared edge is the diagonal (0,0)-(1,1);
 /// the far corners are raised by `corner_z` (0: flat; > 0 a valley along the diagonal; < 0 a
