@@ -12,13 +12,13 @@ namespace crawlbench::sim {
 
 RobotPart contact_part(const ChildInfo& child, const core::Vec3& axis_W,
                        const core::Vec3& n_out_W) {
-  if (child.belt >= 0) {
+  if (child.belt) {
     const bool rim = !on_belt_surface(axis_W, n_out_W);
     if (child.main_belt) return rim ? RobotPart::kHull : RobotPart::kMainBelt;
     return rim ? RobotPart::kFlipperSide : RobotPart::kFlipperBelt;
   }
   if (child.sensor) return RobotPart::kSensor;
-  if (child.flipper >= 0) return RobotPart::kFlipperSide;
+  if (child.flipper) return RobotPart::kFlipperSide;
   return RobotPart::kHull;
 }
 
@@ -138,7 +138,7 @@ RobotBodies::RobotBodies(const robot::RobotModel& model, const core::Pose& X_WR,
         b.compound->addChildShape(to_bt(X_PL[i] * s.X_LS), shape.get());
         ChildInfo info;
         info.link = static_cast<int>(i);
-        info.flipper = flipper_of_group[g];
+        if (flipper_of_group[g] >= 0) info.flipper = flipper_of_group[g];
         info.sensor = is_sensor;
         for (size_t k = 0; k < model.belts.size(); ++k) {
           const auto& belt = model.belts[k];
@@ -147,7 +147,7 @@ RobotBodies::RobotBodies(const robot::RobotModel& model, const core::Pose& X_WR,
               belt.collisions.end()) {
             continue;
           }
-          info.belt = static_cast<int>(k);
+          info.belt = k;
           info.main_belt = belt.config.kind == robot::BeltKind::kMain;
           info.side = belt.config.side == robot::Side::kLeft ? 0 : 1;
           info.axis_P = to_bt(X_PL[i].linear() * belt.config.axis_L);
@@ -174,7 +174,7 @@ RobotBodies::RobotBodies(const robot::RobotModel& model, const core::Pose& X_WR,
     mass_kg += m;
   }
 
-  hinge_of_joint.assign(model.joints.size(), -1);
+  hinge_of_joint.assign(model.joints.size(), std::nullopt);
   for (size_t j = 0; j < model.joints.size(); ++j) {
     const auto& joint = model.joints[j];
     if (joint.type == robot::JointType::kFixed) continue;
@@ -199,7 +199,7 @@ RobotBodies::RobotBodies(const robot::RobotModel& model, const core::Pose& X_WR,
     if (h.limited) h.stop = std::make_unique<JointStop>(*h.hinge, kHingeSign, h.lower, h.upper);
     h.hinge->setJointFeedback(&h.feedback);
     hinges.push_back(std::move(h));
-    hinge_of_joint[j] = static_cast<int>(hinges.size() - 1);
+    hinge_of_joint[j] = hinges.size() - 1;
   }
   for (auto& h : hinges) {
     h.hinge->setJointFeedback(&h.feedback);  // addresses are stable now

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/frames.hpp"
@@ -24,8 +25,8 @@ using core::RobotPart;
 /// One child shape of a robot body's compound: where it came from and what it is.
 struct ChildInfo {
   int link = -1;
-  int flipper = -1;  // 0..3 if the link belongs to a flipper body
-  int belt = -1;     // index into RobotModel::belts, or -1
+  std::optional<int> flipper;  // 0..3 if the link belongs to a flipper body
+  std::optional<size_t> belt;  // index into RobotModel::belts if the shape is a belt's
   bool main_belt = false;
   bool sensor = false;
   btVector3 axis_P{0, 1, 0};  // belt circulation axis in the body frame P
@@ -92,8 +93,13 @@ struct RobotBodies {
   std::vector<int> body_of_link;
   std::vector<core::Pose> X_PL;  // link frame in its body's P frame
   std::vector<HingeInfo> hinges;
-  std::vector<int> hinge_of_joint;  // -1 for fixed joints
-  std::array<int, 4> flipper_hinge = {-1, -1, -1, -1};
+  std::vector<std::optional<size_t>> hinge_of_joint;   // none for fixed joints
+  std::array<std::optional<size_t>, 4> flipper_hinge;  // LF, LB, RF, RB; none if it has none
+  /// Flipper f's hinge, or null when the robot has no such flipper.
+  HingeInfo* flipper(int f) { return flipper_hinge[f] ? &hinges[*flipper_hinge[f]] : nullptr; }
+  const HingeInfo* flipper(int f) const {
+    return flipper_hinge[f] ? &hinges[*flipper_hinge[f]] : nullptr;
+  }
   double mass_kg = 0.0;  // the sum over bodies (massless moving links counted as above)
 
  private:

@@ -171,9 +171,8 @@ void World::Impl::build(const terrain::TerrainMesh& terrain, const core::Pose& X
   robot = std::make_unique<RobotBodies>(model, X_WR, q0, config.collision_margin_m,
                                         pd_period_steps * config.dt_s, *world);
   for (int f = 0; f < 4; ++f) {
-    if (robot->flipper_hinge[f] >= 0) {
-      const HingeInfo& h = robot->hinges[robot->flipper_hinge[f]];
-      flipper_targets[f] = h.limited ? std::clamp(q0[f], h.lower, h.upper) : q0[f];
+    if (const HingeInfo* h = robot->flipper(f)) {
+      flipper_targets[f] = h->limited ? std::clamp(q0[f], h->lower, h->upper) : q0[f];
     }
   }
   update_energy();  // the start: the audit measures every gain from here
@@ -221,7 +220,7 @@ void World::Impl::prepare_contacts() {
       const btVector3 n_out = robot0 ? -cp.m_normalWorldOnB : cp.m_normalWorldOnB;
       BeltContactInput contact;
       bool belt = false;
-      if (info != nullptr && info->belt >= 0) {
+      if (info != nullptr && info->belt) {
         contact.axis_W = to_eigen(rb->getWorldTransform().getBasis() * info->axis_P);
         contact.n_out_W = to_eigen(n_out);
         belt = on_belt_surface(contact.axis_W, contact.n_out_W);
@@ -319,7 +318,7 @@ void World::Impl::collect_contacts() {
       if (child >= 0 && child < static_cast<int>(body.children.size())) {
         const ChildInfo& info = body.children[child];
         c.link = info.link;
-        c.flipper = info.flipper;
+        c.flipper = info.flipper.value_or(-1);
         const btVector3 axis_W = body.body->getWorldTransform().getBasis() * info.axis_P;
         c.part = contact_part(info, to_eigen(axis_W), to_eigen(n_out));
       }
@@ -387,8 +386,9 @@ JointState World::Impl::joint_state(const HingeInfo& h) const {
 void World::Impl::apply_joint_control() {
   const bool sample = steps % pd_period_steps == 0;
   for (int f = 0; f < 4; ++f) {
-    if (robot->flipper_hinge[f] < 0) continue;
-    HingeInfo& h = robot->hinges[robot->flipper_hinge[f]];
+    HingeInfo* flipper = robot->flipper(f);
+    if (flipper == nullptr) continue;
+    HingeInfo& h = *flipper;
     if (sample) {
       const btRigidBody& a = *robot->bodies[h.body_a].body;
       const btRigidBody& b = *robot->bodies[h.body_b].body;
@@ -437,11 +437,10 @@ void World::set_belt_speeds(double left_mps, double right_mps) {
 
 void World::set_flipper_targets(const std::array<double, 4>& angles_rad) {
   for (int f = 0; f < 4; ++f) {
-    int h = impl_->robot->flipper_hinge[f];
-    if (h < 0) continue;
-    const auto& hinge = impl_->robot->hinges[h];
+    const HingeInfo* hinge = impl_->robot->flipper(f);
+    if (hinge == nullptr) continue;
     impl_->flipper_targets[f] =
-        hinge.limited ? std::clamp(angles_rad[f], hinge.lower, hinge.upper) : angles_rad[f];
+        hinge->limited ? std::clamp(angles_rad[f], hinge->lower, hinge->upper) : angles_rad[f];
   }
 }
 
@@ -499,8 +498,7 @@ Twist World::twist() const {
 std::array<JointState, 4> World::flipper_states() const {
   std::array<JointState, 4> s{};
   for (int f = 0; f < 4; ++f) {
-    if (impl_->robot->flipper_hinge[f] >= 0)
-      s[f] = impl_->joint_state(impl_->robot->hinges[impl_->robot->flipper_hinge[f]]);
+    if (const HingeInfo* h = impl_->robot->flipper(f)) s[f] = impl_->joint_state(*h);
   }
   return s;
 }
@@ -508,8 +506,9 @@ std::array<JointState, 4> World::flipper_states() const {
 std::vector<JointState> World::joint_states() const {
   std::vector<JointState> s(impl_->model.joints.size());
   for (size_t j = 0; j < s.size(); ++j) {
-    if (impl_->robot->hinge_of_joint[j] >= 0)
-      s[j] = impl_->joint_state(impl_->robot->hinges[impl_->robot->hinge_of_joint[j]]);
+    if (const auto h = impl_->robot->hinge_of_joint[j]) {
+      s[j] = impl_->joint_state(impl_->robot->hinges[*h]);
+    }
   }
   return s;
 }

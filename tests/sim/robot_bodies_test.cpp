@@ -76,15 +76,15 @@ TEST(RobotBodies, FixedJointsMergeLinksAndTheOtherJointsBecomeHinges) {
     EXPECT_NEAR(robot.mass_kg, 12.0 + 1.0 + RobotBodies::kMasslessLinkMass_kg, 1e-12);
     // Two hinges, none for the fixed joint; the flipper's found, with its stops.
     ASSERT_EQ(robot.hinges.size(), 2u);
-    EXPECT_EQ(robot.hinge_of_joint[*model.find_joint("mount_joint")], -1);
-    ASSERT_GE(robot.flipper_hinge[0], 0);
-    const HingeInfo& flipper = robot.hinges[robot.flipper_hinge[0]];
+    EXPECT_FALSE(robot.hinge_of_joint[*model.find_joint("mount_joint")].has_value());
+    ASSERT_NE(robot.flipper(0), nullptr);
+    const HingeInfo& flipper = *robot.flipper(0);
     EXPECT_TRUE(flipper.limited);
     EXPECT_TRUE(flipper.stop != nullptr);
     EXPECT_EQ(flipper.lower, -1.0);
     EXPECT_NEAR(robot.hinge_angle(flipper), 0.0, 1e-12);
-    EXPECT_FALSE(robot.hinges[robot.hinge_of_joint[*model.find_joint("roller_joint")]].limited);
-    EXPECT_EQ(robot.flipper_hinge[1], -1);
+    EXPECT_FALSE(robot.hinges[*robot.hinge_of_joint[*model.find_joint("roller_joint")]].limited);
+    EXPECT_EQ(robot.flipper(1), nullptr);
     EXPECT_EQ(w.world.getNumCollisionObjects(), 3);
     EXPECT_EQ(w.world.getNumConstraints(), 3);  // two hinges and the flipper's stops
   }
@@ -97,7 +97,7 @@ TEST(RobotBodies, AFlipperStartsAtItsInitialAngle) {
   model.flipper_joints = {*model.find_joint("flipper_joint"), -1, -1, -1};
   EmptyWorld w;
   const RobotBodies robot(model, core::Pose::Identity(), {0.4, 0, 0, 0}, 0.004, 0.01, w.world);
-  EXPECT_NEAR(robot.hinge_angle(robot.hinges[robot.flipper_hinge[0]]), 0.4, 1e-9);
+  EXPECT_NEAR(robot.hinge_angle(*robot.flipper(0)), 0.4, 1e-9);
 }
 
 TEST(RobotBodies, APrismaticJointOrAMasslessRootIsRefusedBeforeTheWorldIsTouched) {
