@@ -19,7 +19,7 @@ namespace {
 constexpr const char* kExitCodes =
     "Exit codes: 0 ok; 1 a gate rule or success criterion failed; 2 bad usage or bad input "
     "(config, file, option); 3 internal error; 130 interrupted (SIGINT: what finished is "
-    "recorded, --resume continues).";
+    "recorded, --resume continues); 143 a --mpi run ended by its launcher (SIGTERM).";
 
 }  // namespace
 

@@ -25,6 +25,12 @@ extern "C" void on_sigint(int) {
   std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
 }
 
+// Under --mpi, SIGTERM is how mpirun ends the job when a rank dies (and srun at the time limit):
+// the rank stops its trials, rank 0 says which were in flight (distributed/mpi_run.hpp).
+std::atomic<int> g_terminated_by{0};
+
+extern "C" void on_sigterm(int sig) { g_terminated_by.store(sig); }
+
 }  // namespace
 
 batch::RunnerFactory default_runner_factory() { return runner::simulation_runner_factory(); }
@@ -131,7 +137,16 @@ void add_run_command(CLI::App& app, CommandResult& result, batch::RunnerFactory 
     try {
       if (*mpi) {
 #ifdef CRAWLBENCH_HAVE_MPI
-        report = distributed::run_suite_mpi(o, run_factory, std::cout, std::cerr, &g_interrupted);
+        g_terminated_by.store(0);
+        auto previous_term = std::signal(SIGTERM, on_sigterm);
+        try {
+          report = distributed::run_suite_mpi(o, run_factory, std::cout, std::cerr, &g_interrupted,
+                                              &g_terminated_by);
+        } catch (...) {
+          std::signal(SIGTERM, previous_term);
+          throw;
+        }
+        std::signal(SIGTERM, previous_term);
 #else
         throw core::InputError(
             "--mpi: this crawlbench was built without MPI (configure with "

@@ -1,8 +1,5 @@
 #include "batch/scheduler.hpp"
 
-#include <oneapi/tbb/blocked_range.h>
-#include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/task_arena.h>
 #include <poll.h>
 #include <sched.h>
 #include <signal.h>
@@ -15,9 +12,10 @@
 #include <sstream>
 #include <thread>
 
+#include "batch/executor.hpp"
 #include "batch/records.hpp"
+#include "batch/worker_resources.hpp"
 #include "core/rng.hpp"
-#include "core/tsan.hpp"
 
 namespace crawlbench::batch {
 namespace {
@@ -102,7 +100,12 @@ void run_isolated(const SuiteSpec& suite, const std::vector<TrialRef>& trials,
         ::signal(SIGINT, SIG_IGN);  // the parent decides what Ctrl-C means
         SchedulerOptions child = options;
         child.cancel = nullptr;
-        std::optional<FinishedTrial> done = run_one_trial(suite, trials[next], runner, child);
+        std::optional<FinishedTrial> done;
+        {
+          // A worker process runs one trial: its resources end with it, before _exit.
+          WorkerResources resources;
+          done = run_one_trial(suite, trials[next], runner, child, &resources);
+        }
         json message = {{"record", done->record},
                         {"trajectory", trajectory_to_json(done->trajectory)}};
         const bool ok =
@@ -249,7 +252,8 @@ int default_jobs() {
 
 std::optional<FinishedTrial> run_one_trial(const SuiteSpec& suite, const TrialRef& ref,
                                            const TrialRunner& runner,
-                                           const SchedulerOptions& options) {
+                                           const SchedulerOptions& options,
+                                           WorkerResources* worker) {
   const Clock::time_point start = Clock::now();
   std::optional<Trial> trial;
   try {
@@ -270,6 +274,7 @@ std::optional<FinishedTrial> run_one_trial(const SuiteSpec& suite, const TrialRe
   }
   context.cancel = options.cancel;
   context.record_trajectory = options.record_trajectories;
+  context.worker = worker;
   TrialResult result;
   try {
     result = runner.run(*trial, context);
@@ -303,25 +308,15 @@ void run_trials(const SuiteSpec& suite, const std::vector<TrialRef>& trials,
     run_isolated(suite, trials, runner, options, on_finished);
     return;
   }
-  const int jobs = options.jobs > 0 ? options.jobs : default_jobs();
-  tbb::task_arena arena(jobs);
-  // Tells ThreadSanitizer what libtbb (not instrumented) synchronises: src/core/tsan.hpp.
-  const core::ParallelHandOff hand_off;
-  arena.execute([&] {
-    // Grain 1 with the simple partitioner: every trial is its own task, so long and short
-    // trials balance across workers by work stealing.
-    tbb::parallel_for(
-        tbb::blocked_range<size_t>(0, trials.size(), 1),
-        [&](const tbb::blocked_range<size_t>& range) {
-          const auto task = hand_off.task();
-          for (size_t i = range.begin(); i != range.end(); ++i) {
-            if (options.cancel && options.cancel->load()) return;
-            std::optional<FinishedTrial> done = run_one_trial(suite, trials[i], runner, options);
-            if (done) on_finished(std::move(*done));
-          }
-        },
-        tbb::simple_partitioner());
-  });
+  TrialExecutor executor(suite, runner, options);
+  for (const TrialRef& ref : trials) executor.submit(ref);
+  // Cancelled trials and those stopped before they started come back without a record.
+  for (size_t outstanding = trials.size(); outstanding > 0;) {
+    for (TrialExecutor::Done& done : executor.take_finished(std::chrono::milliseconds(20))) {
+      --outstanding;
+      if (done.finished) on_finished(std::move(*done.finished));
+    }
+  }
 }
 
 }  // namespace crawlbench::batch

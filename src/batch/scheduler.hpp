@@ -1,7 +1,7 @@
 #pragma once
-/// Runs trials in parallel: oneTBB worker threads in one process (default), or one forked
-/// worker process per trial supervised by the parent (--isolate), so that a trial that kills
-/// its process (a segfault inside a library) is recorded as error with its signal.
+/// Runs trials in parallel: worker threads in one process (default, executor.hpp), or one
+/// forked worker process per trial supervised by the parent (--isolate), so that a trial that
+/// kills its process (a segfault inside a library) is recorded as error with its signal.
 ///
 /// Whatever happens inside a trial — an exception, a NaN, divergence, running past its wall
 /// limit, a crash in isolation — it becomes a record with outcome `error` and a message, and
@@ -33,8 +33,7 @@ struct FinishedTrial {
   std::vector<TrajectoryRow> trajectory;
 };
 
-/// Called once per finished trial, from a worker thread (threads) or the parent (isolate);
-/// calls may come concurrently from several threads.
+/// Called once per finished trial, on the thread that called run_trials (never concurrently).
 using FinishedCallback = std::function<void(FinishedTrial&&)>;
 
 /// Runs `trials` of `suite` with `runner`. Returns when every trial has finished or, after a
@@ -44,10 +43,12 @@ void run_trials(const SuiteSpec& suite, const std::vector<TrialRef>& trials,
                 const FinishedCallback& on_finished);
 
 /// Runs one trial in this thread: resolution, the runner, the wall limit, exceptions.
+/// `worker` is the resources of the worker running it (null: none outlive the trial).
 /// Returns nothing when the run was cancelled.
 std::optional<FinishedTrial> run_one_trial(const SuiteSpec& suite, const TrialRef& ref,
                                            const TrialRunner& runner,
-                                           const SchedulerOptions& options);
+                                           const SchedulerOptions& options,
+                                           WorkerResources* worker = nullptr);
 
 /// A trajectory as compact JSON rows and back, to send it between processes (--isolate, MPI).
 nlohmann::json trajectory_to_json(const std::vector<TrajectoryRow>& rows);

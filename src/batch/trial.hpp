@@ -25,6 +25,7 @@
 namespace crawlbench::batch {
 
 struct SuiteSpec;
+class WorkerResources;
 
 /// Where each key of a scenario's trial document was written, by key path as the readers name
 /// it ("terrain.height_m", "terrain.pieces[1]"): the suite, an include, a terrain file or the
@@ -76,6 +77,9 @@ struct TrialContext {
   double wall_time_limit_s = 0.0;             ///< 0 = none
   const std::atomic<bool>* cancel = nullptr;  ///< set on SIGINT: stop, the result is discarded
   bool record_trajectory = false;             ///< keep the 20 Hz trajectory in the result
+  /// What the worker running this trial keeps between its trials (worker_resources.hpp);
+  /// null when the trial runs outside a scheduler (then nothing outlives the trial).
+  WorkerResources* worker = nullptr;
 
   bool out_of_wall_time() const { return std::chrono::steady_clock::now() > deadline; }
   bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }

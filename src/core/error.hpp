@@ -28,6 +28,9 @@ enum class ExitCode : int {
   /// Interrupted (SIGINT): what finished is recorded and summarised; --resume continues.
   /// 128 + SIGINT, the shell's convention for a process ended by that signal.
   kInterrupted = 130,
+  /// Ended by SIGTERM under --mpi (the launcher ends the job: a rank died, or the time limit):
+  /// what finished is recorded, not summarised; --resume continues. 128 + SIGTERM.
+  kTerminated = 143,
 };
 
 }  // namespace crawlbench::core

@@ -42,6 +42,9 @@ class MpiSession {
   MpiSession& operator=(const MpiSession&) = delete;
   int rank() const { return rank_; }
   int size() const { return size_; }
+  /// Do not finalise MPI: the job is ending and the other ranks may be dead (MPI_Finalize
+  /// would wait for them).
+  void abandon() { owner_ = false; }
 
  private:
   bool owner_ = false;

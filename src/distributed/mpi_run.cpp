@@ -5,18 +5,14 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <condition_variable>
-#include <csignal>
 #include <cstdio>
 #include <ctime>
-#include <deque>
 #include <fstream>
 #include <map>
-#include <mutex>
 #include <optional>
 #include <sstream>
-#include <thread>
 
+#include "batch/executor.hpp"
 #include "batch/records.hpp"
 #include "batch/scheduler.hpp"
 #include "core/error.hpp"
@@ -29,13 +25,13 @@ using batch::default_jobs;
 using batch::FinishedCallback;
 using batch::FinishedTrial;
 using batch::read_suite_file;
-using batch::run_one_trial;
 using batch::RunnerFactory;
 using batch::SchedulerOptions;
 using batch::SuiteReadOptions;
 using batch::SuiteSpec;
 using batch::to_string;
 using batch::trial_id;
+using batch::TrialExecutor;
 using batch::TrialRef;
 using batch::TrialRunner;
 using study::ProgressMode;
@@ -64,101 +60,17 @@ class PollBackoff {
   std::chrono::microseconds wait_{0};
 };
 
-// SIGTERM is how mpirun (and srun) end a job when one of its ranks dies; rank 0 then prints the
-// trials in flight. A signal handler can only see process-wide state: this is that state.
-std::atomic<int> g_terminate_signal{0};
-extern "C" void on_terminate(int sig) { g_terminate_signal.store(sig); }
+/// The launcher ended the job (SIGTERM, `terminated_by`): thrown out of the rank's loop once
+/// it has said what was in flight, caught by run_suite_mpi.
+struct JobTerminated {
+  int signal = 0;
+};
 
 double thread_cpu_seconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
-
-/// A rank's -j trial threads. The main thread submits trials and collects what finished;
-/// the trial threads only run trials (they never call MPI).
-class SlotPool {
- public:
-  struct Done {
-    TrialRef ref;
-    std::optional<FinishedTrial> finished;  ///< empty: cancelled
-  };
-
-  SlotPool(size_t slots, const SuiteSpec& suite, const TrialRunner& runner,
-           const SchedulerOptions& options)
-      : slots_(slots), suite_(suite), runner_(runner), options_(options) {
-    for (size_t i = 0; i < slots; ++i) threads_.emplace_back([this] { work(); });
-  }
-  ~SlotPool() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stopping_ = true;
-    }
-    queued_cv_.notify_all();
-    for (auto& t : threads_) t.join();
-  }
-  SlotPool(const SlotPool&) = delete;
-  SlotPool& operator=(const SlotPool&) = delete;
-
-  /// Slots without a trial (queued, running or finished but not yet taken).
-  size_t free_slots() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return slots_ - busy_;
-  }
-  bool idle() const { return free_slots() == slots_; }
-  void submit(TrialRef ref) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      queued_.push_back(std::move(ref));
-      ++busy_;
-    }
-    queued_cv_.notify_one();
-  }
-  /// What finished since the last call; waits up to `wait` for something when nothing has.
-  std::vector<Done> take_finished(std::chrono::microseconds wait) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (finished_.empty() && wait.count() > 0) {
-      finished_cv_.wait_for(lock, wait, [this] { return !finished_.empty(); });
-    }
-    std::vector<Done> out(std::make_move_iterator(finished_.begin()),
-                          std::make_move_iterator(finished_.end()));
-    finished_.clear();
-    busy_ -= out.size();
-    return out;
-  }
-
- private:
-  void work() {
-    for (;;) {
-      TrialRef ref;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        queued_cv_.wait(lock, [this] { return stopping_ || !queued_.empty(); });
-        if (queued_.empty()) return;
-        ref = std::move(queued_.front());
-        queued_.pop_front();
-      }
-      Done done{ref, run_one_trial(suite_, ref, runner_, options_)};
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        finished_.push_back(std::move(done));
-      }
-      finished_cv_.notify_one();
-    }
-  }
-
-  const size_t slots_;
-  const SuiteSpec& suite_;
-  const TrialRunner& runner_;
-  const SchedulerOptions options_;
-  mutable std::mutex mutex_;
-  std::condition_variable queued_cv_, finished_cv_;
-  std::deque<TrialRef> queued_;
-  std::vector<Done> finished_;
-  size_t busy_ = 0;
-  bool stopping_ = false;
-  std::vector<std::thread> threads_;
-};
 
 /// mpi_queue.log: one line per hand-out, written with one write() each (like trials.jsonl),
 /// so that it is complete up to the moment any process of the job is killed.
@@ -215,7 +127,7 @@ void coordinate(const MpiSession& mpi, const std::string& setup, const SuiteSpec
                 const std::vector<TrialRef>& todo, const TrialRunner& runner,
                 const SchedulerOptions& options, const fs::path& dir,
                 const FinishedCallback& on_finished, bool verbose, std::ostream& err,
-                size_t* cancelled_elsewhere) {
+                const std::atomic<int>* terminated_by, size_t* cancelled_elsewhere) {
   // On --resume, the trials the previous run had handed out but not recorded are named.
   const fs::path log_file = dir / "mpi_queue.log";
   {
@@ -263,22 +175,21 @@ void coordinate(const MpiSession& mpi, const std::string& setup, const SuiteSpec
     }
   };
 
-  const size_t jobs = static_cast<size_t>(options.jobs > 0 ? options.jobs : default_jobs());
-  SlotPool pool(jobs, suite, runner, options);
+  TrialExecutor pool(suite, runner, options);
   const double cpu_start_s = thread_cpu_seconds();
   PollBackoff backoff;
-  auto previous_term = std::signal(SIGTERM, on_terminate);
   try {
     for (;;) {
-      if (const int sig = g_terminate_signal.load()) {
+      if (const int sig = terminated_by ? terminated_by->load() : 0) {
         // mpirun ends the whole job this way when a rank dies (OpenMPI's default). What is
-        // recorded stays recorded; say what was in flight, and how to finish.
+        // recorded stays recorded; say what was in flight, and how to finish. The other ranks
+        // may be gone: nothing more is sent or awaited.
         err << "mpi: rank 0 received signal " << sig << " (the launcher ends the job: a rank died, "
             << "or it was interrupted); " << in_flight_text(ranks) << "\n"
             << "mpi: every finished trial is in " << (dir / "trials.jsonl").string()
             << "; run the same command with --resume to finish\n";
         err.flush();
-        std::_Exit(128 + sig);
+        throw JobTerminated{sig};
       }
       bool busy = false;
       // Local slots first: they cost nothing to fill.
@@ -286,7 +197,7 @@ void coordinate(const MpiSession& mpi, const std::string& setup, const SuiteSpec
         record(0, done.ref.id, std::move(done.finished));
         busy = true;
       }
-      for (const TrialRef& ref : hand_out(0, pool.free_slots())) {
+      for (const TrialRef& ref : hand_out(0, pool.free_workers())) {
         pool.submit(ref);
         busy = true;
       }
@@ -350,7 +261,6 @@ void coordinate(const MpiSession& mpi, const std::string& setup, const SuiteSpec
     err << "mpi: the work queue failed: " << e.what() << "; " << in_flight_text(ranks) << "\n";
     throw;
   }
-  std::signal(SIGTERM, previous_term);
   for (size_t rank = 1; rank < ranks.size(); ++rank) {
     // A rank that failed after taking trials (it cannot, today: it fails before asking) would
     // leave them here; say so rather than lose them silently.
@@ -379,7 +289,7 @@ void coordinate(const MpiSession& mpi, const std::string& setup, const SuiteSpec
 /// A rank other than 0: reads the suite, checks it is rank 0's, then asks for trials while
 /// it has idle slots and sends each result back.
 RunReport serve(const MpiSession& mpi, const RunOptions& options, const RunnerFactory& factory,
-                std::ostream& err, const std::atomic<bool>* cancel) {
+                const std::atomic<bool>* cancel, const std::atomic<int>* terminated_by) {
   RunReport report;
   std::string setup_text;
   broadcast_text(setup_text, mpi.rank());
@@ -410,10 +320,12 @@ RunReport serve(const MpiSession& mpi, const RunOptions& options, const RunnerFa
   scheduler.record_trajectories = setup.value("record_trajectories", false);
   scheduler.cancel = cancel;
 
-  SlotPool pool(static_cast<size_t>(scheduler.jobs), *suite, *runner, scheduler);
+  TrialExecutor pool(*suite, *runner, scheduler);
   bool request_pending = false, no_more = false;
   PollBackoff backoff;
   for (;;) {
+    // Rank 0 may be gone: stop the trials in flight and leave.
+    if (const int sig = terminated_by ? terminated_by->load() : 0) throw JobTerminated{sig};
     bool busy = false;
     for (auto& done : pool.take_finished(std::chrono::microseconds(0))) {
       if (done.finished) ++report.trials_run;
@@ -421,7 +333,7 @@ RunReport serve(const MpiSession& mpi, const RunOptions& options, const RunnerFa
       busy = true;
     }
     if (cancel && cancel->load()) no_more = true;
-    const size_t free = pool.free_slots();
+    const size_t free = pool.free_workers();
     if (!no_more && !request_pending && free > 0) {
       const int32_t wanted = static_cast<int32_t>(free);
       check_mpi(MPI_Send(&wanted, 1, MPI_INT32_T, 0, kTagRequest, MPI_COMM_WORLD), "MPI_Send");
@@ -459,7 +371,6 @@ RunReport serve(const MpiSession& mpi, const RunOptions& options, const RunnerFa
   }
   const int64_t ran = static_cast<int64_t>(report.trials_run);
   check_mpi(MPI_Send(&ran, 1, MPI_INT64_T, 0, kTagBye, MPI_COMM_WORLD), "MPI_Send");
-  (void)err;
   return report;
 }
 
@@ -484,15 +395,26 @@ std::vector<QueueAssignment> handed_out(const fs::path& queue_log,
 }
 
 RunReport run_suite_mpi(const RunOptions& options, const RunnerFactory& factory, std::ostream& out,
-                        std::ostream& err, const std::atomic<bool>* cancel) {
+                        std::ostream& err, const std::atomic<bool>* cancel,
+                        const std::atomic<int>* terminated_by) {
   if (options.isolate) {
     throw core::InputError("--mpi and --isolate cannot be combined (a rank runs its trials in " +
                            std::string("threads)"));
   }
   MpiSession mpi;
+  // Ended by the launcher: the trials in flight were stopped, what is recorded stays. The
+  // other ranks may be dead, so MPI is not finalised (that would wait for them).
+  auto terminated = [&](const JobTerminated& t) {
+    mpi.abandon();
+    RunReport report;
+    report.exit_code = 128 + t.signal;
+    return report;
+  };
   if (mpi.rank() != 0) {
     try {
-      return serve(mpi, options, factory, err, cancel);
+      return serve(mpi, options, factory, cancel, terminated_by);
+    } catch (const JobTerminated& t) {
+      return terminated(t);
     } catch (const std::exception& e) {
       err << "crawlbench: rank " << mpi.rank() << " failed: " << e.what() << "\n";
       err.flush();
@@ -517,7 +439,10 @@ RunReport run_suite_mpi(const RunOptions& options, const RunnerFactory& factory,
     released = true;
     try {
       coordinate(mpi, setup.dump(), suite, todo, runner, scheduler, dir, on_finished,
-                 options.progress != ProgressMode::kQuiet, err, &cancelled_elsewhere);
+                 options.progress != ProgressMode::kQuiet, err, terminated_by,
+                 &cancelled_elsewhere);
+    } catch (const JobTerminated&) {
+      throw;
     } catch (const std::exception& e) {
       // The other ranks wait for rank 0: without it they would hang. End the job.
       err << "crawlbench: rank 0 failed: " << e.what() << "\n";
@@ -534,6 +459,8 @@ RunReport run_suite_mpi(const RunOptions& options, const RunnerFactory& factory,
   RunReport report;
   try {
     report = run_suite(o, factory, out, err, cancel);
+  } catch (const JobTerminated& t) {
+    return terminated(t);
   } catch (...) {
     release();  // the input was refused before any trial: let the other ranks go
     throw;

@@ -96,13 +96,14 @@ std::unique_ptr<FlipperController> make_controller(std::string_view type) {
   return make_controller(config);
 }
 
-std::unique_ptr<api::Controller> instantiate_controller(const ControllerConfig& config) {
+std::unique_ptr<api::Controller> instantiate_controller(const ControllerConfig& config,
+                                                        ExternalChildPool& children) {
   if (const auto* p = std::get_if<PluginSpec>(&config.params)) {
     return std::make_unique<PluginController>(PluginLibrary::open(p->path), p->params,
                                               p->elevation_map);
   }
   if (const auto* p = std::get_if<ExternalSpec>(&config.params)) {
-    return std::make_unique<ExternalController>(*p);
+    return std::make_unique<ExternalController>(*p, children);
   }
   return std::make_unique<BuiltinController>(make_controller(config));
 }

@@ -48,10 +48,12 @@ std::unique_ptr<control::FlipperController> make_controller(std::string_view typ
 
 /// A fresh controller behind the public API (one per trial): the built-ins wrapped in
 /// BuiltinController, plugins loaded (PluginLibrary::open; a relative path is taken as given,
-/// the runner resolves it first), external controllers on this thread's child process.
+/// the runner resolves it first), external controllers on a child from `children` (the
+/// worker's pool, which must outlive the controller).
 /// Throws core::InputError for a plugin that cannot be used, ControllerError when an external
 /// child cannot be started or fails its handshake.
-std::unique_ptr<api::Controller> instantiate_controller(const ControllerConfig& config);
+std::unique_ptr<api::Controller> instantiate_controller(const ControllerConfig& config,
+                                                        ExternalChildPool& children);
 
 /// What this layer offers by name: controllers and command sources.
 core::Catalog catalog();

@@ -27,13 +27,6 @@ std::string seconds_text(double s) {
   return buffer;
 }
 
-/// This worker thread's idle children, by command and folder: one per worker, reused across
-/// its trials. Destroyed (children told to exit) when the thread ends.
-std::vector<std::unique_ptr<ExternalProcess>>& idle_processes() {
-  thread_local std::vector<std::unique_ptr<ExternalProcess>> pool;
-  return pool;
-}
-
 std::string pool_key(const ExternalSpec& spec) {
   std::string key = spec.working_directory.string();
   for (const std::string& word : spec.command) key += '\0' + word;
@@ -57,10 +50,14 @@ ExternalSpec read_external_spec(const core::ConfigNode& node) {
   return spec;
 }
 
-ExternalController::ExternalController(ExternalSpec spec) : spec_(std::move(spec)) {
+ExternalChildPool::ExternalChildPool() = default;
+ExternalChildPool::~ExternalChildPool() = default;
+
+ExternalController::ExternalController(ExternalSpec spec, ExternalChildPool& children)
+    : spec_(std::move(spec)), children_(children) {
   if (spec_.command.empty()) throw ControllerError("external controller: empty command");
   const std::string key = pool_key(spec_);
-  auto& pool = idle_processes();
+  auto& pool = children_.idle_;
   for (auto it = pool.begin(); it != pool.end(); ++it) {
     if ((*it)->key == key) {
       std::unique_ptr<ExternalProcess> idle = std::move(*it);
@@ -88,7 +85,7 @@ ExternalController::ExternalController(ExternalSpec spec) : spec_(std::move(spec
 }
 
 ExternalController::~ExternalController() {
-  if (process_) idle_processes().push_back(std::move(process_));
+  if (process_) children_.idle_.push_back(std::move(process_));
 }
 
 int ExternalController::pid() const { return process_ ? process_->child.pid() : -1; }

@@ -1,8 +1,10 @@
 #pragma once
 /// External-process controllers: `controller: {command: ["python3", "mine.py"], ...}` runs a
 /// child process that speaks JSON lines on its stdin/stdout (protocol: src/hosting/README.md,
-/// "External controller protocol"). One child per worker thread, reused across that worker's
-/// trials (a `reset` message starts each trial) and started again after a failure.
+/// "External controller protocol"). A worker's children wait between its trials in its
+/// ExternalChildPool, which the scheduler owns (batch::WorkerResources): a worker's next trial
+/// with the same command reuses the child (a `reset` message starts each trial), and a child
+/// that failed is replaced.
 
 #include <chrono>
 #include <filesystem>
@@ -32,15 +34,34 @@ ExternalSpec read_external_spec(const core::ConfigNode& node);
 
 struct ExternalProcess;
 
-/// One trial's controller on a worker's child process. The constructor takes the worker's
-/// child (or starts one and exchanges `hello`); reset() sends `reset`, tick() one `tick`
-/// request and waits for its reply. Any failure — the child exits, does not answer within
-/// the limit, prints invalid JSON or a reply of the wrong shape — kills the child and throws
+/// A worker's idle children, by command and working directory. Only one trial at a time uses
+/// a worker's pool. Destroying it tells its children to exit (end of file on their stdin) and
+/// kills those still running 0.5 s later.
+class ExternalChildPool {
+ public:
+  ExternalChildPool();
+  ~ExternalChildPool();
+  ExternalChildPool(const ExternalChildPool&) = delete;
+  ExternalChildPool& operator=(const ExternalChildPool&) = delete;
+
+  /// Children waiting for a trial.
+  size_t idle() const { return idle_.size(); }
+
+ private:
+  friend class ExternalController;
+  std::vector<std::unique_ptr<ExternalProcess>> idle_;
+};
+
+/// One trial's controller on a worker's child process. The constructor takes an idle child of
+/// the same command from `children` (or starts one and exchanges `hello`); the destructor
+/// gives a healthy child back to `children`, which must outlive it. reset() sends `reset`, tick()
+/// one `tick` request and waits for its reply. Any failure — the child exits, does not answer
+/// within the limit, prints invalid JSON or a reply of the wrong shape — kills the child and throws
 /// ControllerError with the reason; the next trial starts a new child.
 class ExternalController final : public api::Controller {
  public:
-  explicit ExternalController(ExternalSpec spec);
-  ~ExternalController() override;  // hands a healthy child back to this thread's pool
+  ExternalController(ExternalSpec spec, ExternalChildPool& children);
+  ~ExternalController() override;
 
   const char* name() const override { return name_.c_str(); }
   void reset() override;
@@ -54,6 +75,7 @@ class ExternalController final : public api::Controller {
   std::string request(const std::string& line, double timeout_s, const std::string& what);
 
   ExternalSpec spec_;
+  ExternalChildPool& children_;
   std::unique_ptr<ExternalProcess> process_;
   std::string name_ = "external";
   bool wants_cloud_ = false;

@@ -11,6 +11,7 @@
 
 #include "batch/compute.hpp"
 #include "batch/suite.hpp"
+#include "batch/worker_resources.hpp"
 #include "control/command_source.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
@@ -126,7 +127,8 @@ TrialSetup read_setup(const core::ConfigNode& root) {
 /// The trial's controller behind the public API. A plugin's path is resolved like the suite's
 /// data paths; an external controller runs in the suite's folder.
 std::unique_ptr<api::Controller> make_trial_controller(const TrialSetup& setup,
-                                                       const fs::path& suite_dir) {
+                                                       const fs::path& suite_dir,
+                                                       hosting::ExternalChildPool& children) {
   if (!setup.controller) {
     return std::make_unique<hosting::BuiltinController>(
         hosting::make_controller(setup.controller_type));
@@ -137,7 +139,7 @@ std::unique_ptr<api::Controller> make_trial_controller(const TrialSetup& setup,
   } else if (auto* external = std::get_if<hosting::ExternalSpec>(&config.params)) {
     external->working_directory = fs::absolute(suite_dir);
   }
-  return hosting::instantiate_controller(config);
+  return hosting::instantiate_controller(config, children);
 }
 
 /// A copy of `model` with every mass and inertia scaled (a heavier or lighter payload).
@@ -310,9 +312,14 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
 
   // A controller that fails (an external child that exits, hangs or prints garbage, a plugin
   // that throws) ends this trial as `error` with its reason; the batch goes on.
+  // An external child outlives the trial in its worker's pool; without a worker (a trial run
+  // on its own) it ends with the trial.
+  hosting::ExternalChildPool trial_children;
+  hosting::ExternalChildPool& children =
+      context.worker ? context.worker->get<hosting::ExternalChildPool>() : trial_children;
   std::unique_ptr<api::Controller> controller;
   try {
-    controller = make_trial_controller(setup, suite_dir_);
+    controller = make_trial_controller(setup, suite_dir_, children);
     controller->reset();
   } catch (const hosting::ControllerError& e) {
     observer.fail(e.what());
@@ -579,7 +586,8 @@ void check_trial_setup(const Trial& trial, const fs::path& suite_dir) {
     return;
   }
   try {
-    make_trial_controller(setup, suite_dir)->reset();
+    hosting::ExternalChildPool children;  // a check's child ends with the check
+    make_trial_controller(setup, suite_dir, children)->reset();
   } catch (const std::exception& e) {
     throw core::InputError("trial " + trial.id + ": controller: " + e.what());
   }

@@ -1,6 +1,7 @@
 // The real physics trial through the binary: the same suite with -j1, with -j2, as two merged
 // shards and (when MPI is built) under mpirun with two ranks gives the same trial records,
-// apart from the wall-time fields.
+// apart from the wall-time fields; and an external controller's reused child gives the records
+// of fresh ones.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -105,6 +106,34 @@ TEST_F(RunDeterminism, ThreadsAndShardsGiveIdenticalRecords) {
   ASSERT_EQ(merge.exit_code, 0) << merge.output;
   EXPECT_EQ(records(dir_ / "j2"), j1);
   EXPECT_EQ(records(dir_ / "merged"), j1);
+}
+
+// A worker reuses its external child across its trials (the child's `reset` starts each): with
+// -j 1 one child runs every trial, with --isolate every trial starts a fresh one. The records
+// must not tell which.
+TEST_F(RunDeterminism, AReusedExternalChildGivesTheRecordsOfFreshOnes) {
+  std::ofstream(suite_) << "kind: suite\nname: external_reuse\nseed: 5\n"
+                        << "robot: " << CRAWLBENCH_SOURCE_DIR << "/assets/crawler/robot.yaml\n"
+                        << "controller: {command: [python3, " << CRAWLBENCH_SOURCE_DIR
+                        << "/tests/examples/external/leveling_controller.py]}\n"
+                        << R"(map_source: oracle
+command: {type: constant, v_mps: 0.2}
+success: {goal: {x_min_m: 0.4}, time_limit_s: 3}
+scenarios:
+  - name: step
+    terrain: {type: step, height_m: {uniform: [0.04, 0.1]}, distance_m: 0.3, length_m: 1.0}
+    start: {yaw_deg: {uniform: [-10, 10]}}
+    trials: 4
+)";
+  ASSERT_EQ(run("-j 1", "reused"), 0);
+  ASSERT_EQ(run("-j 2 --isolate", "fresh"), 0);
+  const std::vector<nlohmann::json> reused = records(dir_ / "reused");
+  ASSERT_EQ(reused.size(), 4u);
+  for (const nlohmann::json& r : reused) {
+    EXPECT_NE(r["outcome"], "error") << r.dump();
+    EXPECT_GT(r["metrics"]["steps"].get<int>(), 100) << "the physics ran";
+  }
+  EXPECT_EQ(records(dir_ / "fresh"), reused);
 }
 
 #ifdef CRAWLBENCH_MPIRUN

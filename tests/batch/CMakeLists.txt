@@ -13,3 +13,5 @@ add_library(crawlbench_batch_testing STATIC synthetic_runner.cpp)
 target_link_libraries(crawlbench_batch_testing PUBLIC crawlbench::batch
                       PRIVATE crawlbench_options)
 target_include_directories(crawlbench_batch_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The executor's workers and their resources, on the synthetic runner.
+crawlbench_test(executor_test SOURCES executor_test.cpp DEPS crawlbench_batch_testing)

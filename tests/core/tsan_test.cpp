@@ -13,12 +13,12 @@
 namespace crawlbench::core {
 namespace {
 
-// The pattern of batch/scheduler.cpp: the caller writes the work, oneTBB's workers each take
-// a part and write their results, the caller reads them all afterwards. Under
-// `scripts/sanitize.sh thread` this test is what shows the hand-off is complete: without
-// ParallelHandOff (or with either half of it missing) TSan reports the caller's writes read by
-// the tasks, or the tasks' writes read by the caller, and halt_on_error fails the test. In any
-// other build it only checks the results.
+// The pattern of report/renderer.cpp (and of the batch scheduler before it ran plain threads): the
+// caller writes the work, oneTBB's workers each take a part and write their results, the caller
+// reads them all afterwards. Under `scripts/sanitize.sh thread` this test is what shows the
+// hand-off is complete: without ParallelHandOff (or with either half of it missing) TSan reports
+// the caller's writes read by the tasks, or the tasks' writes read by the caller, and halt_on_error
+// fails the test. In any other build it only checks the results.
 TEST(ParallelHandOff, TasksSeeTheCallersWritesAndTheCallerSeesTheirs) {
   for (int round = 0; round < 4; ++round) {
     std::vector<std::string> inputs(64);

@@ -143,9 +143,10 @@ TEST(ControllerConfig, BadUserControllerBlocksAreRefusedWithTheirKey) {
 }
 
 TEST(InstantiateController, BuiltinsGoThroughThePublicInterface) {
+  ExternalChildPool children;
   for (const std::string& type : controller_types()) {
     ControllerConfig config = core::read_config_file(config_path(type), read_controller_config);
-    std::unique_ptr<api::Controller> controller = instantiate_controller(config);
+    std::unique_ptr<api::Controller> controller = instantiate_controller(config, children);
     EXPECT_EQ(std::string(controller->name()), type);
   }
 }

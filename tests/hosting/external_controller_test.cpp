@@ -1,14 +1,16 @@
 // The external-process controller on hand-made inputs: the example Python controller, the
 // protocol's failure modes (a child that exits, hangs past the limit, prints garbage or the
-// wrong shape), process reuse per thread and restart after a failure.
+// wrong shape), reuse of a worker's child (its pool) and restart after a failure.
 
 #include "hosting/external_controller.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 
 #include "control/baselines.hpp"
 
@@ -53,8 +55,9 @@ std::string error_of(const std::function<void()>& f) {
 }
 
 TEST(ExternalController, ExampleMatchesTheBuiltinImuLevelingBitForBit) {
+  ExternalChildPool children;  // this test's worker
   const api::Kinematics k = to_api(Kinematics{});
-  ExternalController external(spec_of({kPython, kExample}));
+  ExternalController external(spec_of({kPython, kExample}), children);
   EXPECT_EQ(std::string(external.name()), "leveling_controller.py");
   BuiltinController builtin(std::make_unique<ImuLevelingController>(ImuLevelingParams{}));
   for (int trial = 0; trial < 2; ++trial) {  // reset() starts the second trial afresh
@@ -72,10 +75,11 @@ TEST(ExternalController, ExampleMatchesTheBuiltinImuLevelingBitForBit) {
 }
 
 TEST(ExternalController, ParamsReachTheChildAndBadOnesEndTheTrialWithItsMessage) {
+  ExternalChildPool children;  // this test's worker
   const api::Kinematics k = to_api(Kinematics{});
   ExternalSpec spec = spec_of({kPython, kExample});
   spec.params.json = R"({"label_modes": true, "gain_per_s": 3.0})";
-  ExternalController labelled(spec);
+  ExternalController labelled(spec, children);
   labelled.reset();
   api::TickOutput out{};
   labelled.tick(input_at(0.0, k), out);
@@ -83,26 +87,41 @@ TEST(ExternalController, ParamsReachTheChildAndBadOnesEndTheTrialWithItsMessage)
   EXPECT_STREQ(out.mode, "leveling");
 
   spec.params.json = R"({"gian_per_s": 3.0})";
-  ExternalController misspelt(spec);
+  ExternalController misspelt(spec, children);
   const std::string message = error_of([&] { misspelt.reset(); });
   EXPECT_NE(message.find("unknown parameter(s): gian_per_s"), std::string::npos) << message;
 }
 
-TEST(ExternalController, OneChildPerThreadIsReusedAcrossTrials) {
+TEST(ExternalController, AWorkersIdleChildIsReusedByItsNextTrialAndEndsWithItsPool) {
   int first_pid = -1;
   {
-    ExternalController a(spec_of({kPython, kExample}));
-    first_pid = a.pid();
-    EXPECT_GT(first_pid, 0);
+    ExternalChildPool children;  // one worker's
+    {
+      ExternalController a(spec_of({kPython, kExample}), children);
+      first_pid = a.pid();
+      EXPECT_GT(first_pid, 0);
+      EXPECT_EQ(children.idle(), 0u);
+    }
+    EXPECT_EQ(children.idle(), 1u) << "a healthy child goes back to its worker's pool";
+    ExternalController b(spec_of({kPython, kExample}), children);
+    EXPECT_EQ(b.pid(), first_pid);
+    // A second controller while the first is in use gets its own child.
+    ExternalController c(spec_of({kPython, kExample}), children);
+    EXPECT_NE(c.pid(), first_pid);
+    // Another worker's pool never hands out this worker's child.
+    ExternalChildPool other;
+    ExternalController d(spec_of({kPython, kExample}), other);
+    EXPECT_NE(d.pid(), first_pid);
+    EXPECT_NE(d.pid(), c.pid());
   }
-  ExternalController b(spec_of({kPython, kExample}));
-  EXPECT_EQ(b.pid(), first_pid);
-  // A second controller while the first is in use gets its own child.
-  ExternalController c(spec_of({kPython, kExample}));
-  EXPECT_NE(c.pid(), first_pid);
+  // The controllers gave their children back, and the pools ended them (reaped: no such
+  // process, not even a zombie).
+  EXPECT_EQ(::kill(first_pid, 0), -1);
+  EXPECT_EQ(errno, ESRCH);
 }
 
 TEST(ExternalController, AChildThatEndedWhileIdleIsReplacedWithoutFailingTheNextTrial) {
+  ExternalChildPool children;  // this test's worker
   // A controller that exits right after replying to its first tick.
   const std::string script =
       "import json, sys\n"
@@ -118,14 +137,14 @@ TEST(ExternalController, AChildThatEndedWhileIdleIsReplacedWithoutFailingTheNext
   const ExternalSpec spec = spec_of({kPython, "-c", script});
   int pid = -1;
   {
-    ExternalController first(spec);
+    ExternalController first(spec, children);
     pid = first.pid();
     first.reset();
     api::TickOutput out{};
     first.tick(input_at(0.0, k), out);
   }
   ::usleep(200000);  // let it exit
-  ExternalController second(spec);
+  ExternalController second(spec, children);
   EXPECT_NE(second.pid(), pid);
   second.reset();
   api::TickOutput out{};
@@ -133,6 +152,7 @@ TEST(ExternalController, AChildThatEndedWhileIdleIsReplacedWithoutFailingTheNext
 }
 
 TEST(ExternalController, AChildThatAsksForTheElevationMapGetsTheGrid) {
+  ExternalChildPool children;  // this test's worker
   // Replies with what it received: grid size, the centre cell's height, the count of no-data
   // cells, and whether a cloud came along (it must not: it asked for the map only).
   const std::string script =
@@ -154,7 +174,7 @@ TEST(ExternalController, AChildThatAsksForTheElevationMapGetsTheGrid) {
   spec.elevation_map.half_length_x_m = 0.2;
   spec.elevation_map.half_width_y_m = 0.1;
   spec.elevation_map.resolution_m = 0.1;  // 5 x 3 cells
-  ExternalController controller(spec);
+  ExternalController controller(spec, children);
   controller.reset();
   const std::vector<double> xyz = {0.0, 0.0, 0.25, 0.0, 0.0, -0.5, 0.19, 0.09, 1.0};
   api::TickInput in = input_at(0.0, k);
@@ -177,12 +197,13 @@ struct Misbehaviour {
 class ExternalFailure : public ::testing::TestWithParam<Misbehaviour> {};
 
 TEST_P(ExternalFailure, EndsTheTrialWithAClearReasonAndTheNextTrialStartsAFreshChild) {
+  ExternalChildPool children;  // this test's worker
   const api::Kinematics k = to_api(Kinematics{});
   const ExternalSpec spec = spec_of({kPython, kMisbehaving, GetParam().how, "0.5"}, 0.3);
   int pid = -1;
   const auto start = std::chrono::steady_clock::now();
   {
-    ExternalController controller(spec);
+    ExternalController controller(spec, children);
     pid = controller.pid();
     controller.reset();
     api::TickOutput out{};
@@ -198,7 +219,7 @@ TEST_P(ExternalFailure, EndsTheTrialWithAClearReasonAndTheNextTrialStartsAFreshC
   }
   // The hang was cut at the limit (0.3 s), not at the child's 30 s sleep.
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
-  ExternalController next(spec);
+  ExternalController next(spec, children);
   EXPECT_NE(next.pid(), pid);
   next.reset();
   api::TickOutput out{};
@@ -217,14 +238,16 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& test) { return std::string(test.param.how); });
 
 TEST(ExternalController, AProgramThatCannotStartOrSpeaksAnotherProtocolIsRefused) {
-  EXPECT_NE(error_of([] {
-              ExternalController c(spec_of({"/nonexistent/controller"}));
+  ExternalChildPool children;  // this test's worker
+  EXPECT_NE(error_of([&] {
+              ExternalController c(spec_of({"/nonexistent/controller"}), children);
             }).find("cannot start it"),
             std::string::npos);
-  const std::string message = error_of([] {
+  const std::string message = error_of([&] {
     ExternalController c(spec_of({kPython, "-c",
                                   "import sys; sys.stdin.readline(); "
-                                  "print('{\"type\": \"hello\", \"protocol\": 7}', flush=True)"}));
+                                  "print('{\"type\": \"hello\", \"protocol\": 7}', flush=True)"}),
+                         children);
   });
   EXPECT_NE(message.find("speaks protocol 7; this crawlbench speaks protocol 1"), std::string::npos)
       << message;

@@ -90,7 +90,8 @@ void BM_Leveling_External(benchmark::State& state) {
   spec.command = {"/usr/bin/python3", LEVELING_PY};
   if (state.range(0) == 1) spec.command.push_back("--cloud");
   if (state.range(0) == 2) spec.command.push_back("--elevation-map");
-  hosting::ExternalController controller(spec);
+  hosting::ExternalChildPool children;
+  hosting::ExternalController controller(spec, children);
   run_api(state, controller, state.range(0) != 0);
 }
 BENCHMARK(BM_Leveling_External)
