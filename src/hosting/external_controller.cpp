@@ -136,76 +136,9 @@ void ExternalController::reset() {
 
 void ExternalController::tick(const api::TickInput& in, api::TickOutput& out) {
   const std::string at = "tick at t = " + seconds_text(in.time_s) + " s";
-  std::string& m = message_;
-  m.clear();
-  m += "{\"type\":\"tick\",\"time_s\":";
-  append_number(m, in.time_s);
-  m += ",\"roll_rad\":";
-  append_number(m, in.roll_rad);
-  m += ",\"pitch_rad\":";
-  append_number(m, in.pitch_rad);
-  m += ",\"angular_velocity_R\":";
-  append_array(m, in.angular_velocity_R, 3);
-  m += ",\"joint_angles_rad\":";
-  append_array(m, in.joint_angles_rad, 4);
-  m += ",\"joint_velocities_radps\":";
-  append_array(m, in.joint_velocities_radps, 4);
-  m += ",\"command\":{\"v_mps\":";
-  append_number(m, in.command_v_mps);
-  m += ",\"omega_radps\":";
-  append_number(m, in.command_omega_radps);
-  const api::Kinematics& k = *in.kinematics;
-  m += "},\"kinematics\":{\"body_length_m\":";
-  append_number(m, k.body_length_m);
-  m += ",\"body_width_m\":";
-  append_number(m, k.body_width_m);
-  m += ",\"flipper_length_m\":";
-  append_number(m, k.flipper_length_m);
-  m += ",\"flipper_width_m\":";
-  append_number(m, k.flipper_width_m);
-  m += ",\"pulley_radius_m\":";
-  append_number(m, k.pulley_radius_m);
-  m += ",\"joint_centre_R\":";
-  append_array(m, k.joint_centre_R, 3);
-  m += '}';
-  if (wants_cloud_) {
-    m += ",\"cloud\":";
-    if (in.cloud_xyz_R == nullptr) {
-      m += "null";
-    } else {
-      m += "{\"stamp_s\":";
-      append_number(m, in.cloud_stamp_s);
-      m += ",\"points_R\":[";
-      for (size_t i = 0; i < in.cloud_size; ++i) {
-        if (i > 0) m += ',';
-        append_array(m, in.cloud_xyz_R + 3 * i, 3);
-      }
-      m += "]}";
-    }
-  }
-  if (map_builder_) {
-    m += ",\"elevation_map\":";
-    const api::ElevationMap* map = map_builder_->build(in);
-    if (map == nullptr) {
-      m += "null";
-    } else {
-      m += "{\"cells_x\":" + std::to_string(map->cells_x) +
-           ",\"cells_y\":" + std::to_string(map->cells_y) + ",\"resolution_m\":";
-      append_number(m, map->resolution_m);
-      m += ",\"x0_m\":";
-      append_number(m, map->x0_m);
-      m += ",\"y0_m\":";
-      append_number(m, map->y0_m);
-      m += ",\"heights_m\":[";  // one list per x row, null where no point fell
-      for (size_t i = 0; i < map->cells_x; ++i) {
-        if (i > 0) m += ',';
-        append_array(m, map->heights_m + i * map->cells_y, static_cast<int>(map->cells_y));
-      }
-      m += "]}";
-    }
-  }
-  m += "}\n";
-  const std::string line = request(m, spec_.tick_timeout_s, at);
+  const api::ElevationMap* map = map_builder_ ? map_builder_->build(in) : nullptr;
+  write_tick_request(message_, in, wants_cloud_, map_builder_.has_value(), map);
+  const std::string line = request(message_, spec_.tick_timeout_s, at);
 
   try {
     parse_tick_reply(line, at, out, mode_);

@@ -1,7 +1,7 @@
 #pragma once
-/// The external controller protocol (version 1, src/hosting/README.md): reading the child's
-/// reply lines, apart from any process so that they can be tested and fuzzed on text, and
-/// writing numbers as the requests carry them.
+/// The external controller protocol (version 1, src/hosting/README.md) on text, apart from any
+/// process so that it can be tested and fuzzed: reading the child's reply lines, writing the
+/// tick request and the numbers the requests carry.
 
 #include <string>
 
@@ -39,6 +39,13 @@ void parse_ready_reply(const std::string& line);
 /// out.mode then points into.
 void parse_tick_reply(const std::string& line, const std::string& at, api::TickOutput& out,
                       std::string& mode);
+
+/// The `tick` request line (with its newline) into `out`, which it overwrites (a buffer reused
+/// tick after tick): time, attitude, rates, joints, the command, the kinematics; the cloud when
+/// `with_cloud` (null before the first scan); the grid when `with_map` (`map`, null while there
+/// is none).
+void write_tick_request(std::string& out, const api::TickInput& in, bool with_cloud, bool with_map,
+                        const api::ElevationMap* map);
 
 /// Appends a double as the shortest text that reads back to the same value (JSON null for
 /// non-finite values, which JSON cannot hold): a controller computing in doubles then sees

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <nlohmann/json.hpp>
 
 #include "control/baselines.hpp"
 
@@ -251,6 +252,47 @@ TEST(ExternalController, AProgramThatCannotStartOrSpeaksAnotherProtocolIsRefused
   });
   EXPECT_NE(message.find("speaks protocol 7; this crawlbench speaks protocol 1"), std::string::npos)
       << message;
+}
+
+// The tick request on text alone: every number reads back to the same double, and the cloud and
+// the grid appear only for a child that asked for them (null while there is none).
+TEST(ExternalRequests, ATickRequestCarriesTheInputsExactlyAndOnlyWhatWasAskedFor) {
+  const api::Kinematics k = to_api(Kinematics{});
+  api::TickInput in = input_at(1.0 / 3.0, k);
+  in.joint_angles_rad[2] = -0.1;
+  std::string line = "left over from the previous tick";
+  write_tick_request(line, in, false, false, nullptr);
+  ASSERT_EQ(line.back(), '\n');
+  ASSERT_EQ(line.find('\n'), line.size() - 1) << "one line";
+  nlohmann::json request = nlohmann::json::parse(line);
+  EXPECT_EQ(request["type"], "tick");
+  EXPECT_EQ(request["time_s"].get<double>(), 1.0 / 3.0);
+  EXPECT_EQ(request["roll_rad"].get<double>(), in.roll_rad);
+  EXPECT_EQ(request["joint_angles_rad"][2].get<double>(), -0.1);
+  EXPECT_EQ(request["command"]["v_mps"].get<double>(), 0.2);
+  EXPECT_EQ(request["kinematics"]["flipper_length_m"].get<double>(), k.flipper_length_m);
+  EXPECT_FALSE(request.contains("cloud"));
+  EXPECT_FALSE(request.contains("elevation_map"));
+
+  write_tick_request(line, in, true, true, nullptr);
+  request = nlohmann::json::parse(line);
+  EXPECT_TRUE(request["cloud"].is_null());
+  EXPECT_TRUE(request["elevation_map"].is_null());
+
+  const double points[] = {1.0, 2.0, 3.0, 0.1, -0.2, 0.3};
+  in.cloud_xyz_R = points;
+  in.cloud_size = 2;
+  in.cloud_stamp_s = 0.25;
+  const double heights[] = {0.0, 0.05, std::nan(""), 0.1, 0.2, 0.3};
+  const api::ElevationMap map{2, 3, 0.05, -0.05, -0.05, heights};
+  write_tick_request(line, in, true, true, &map);
+  request = nlohmann::json::parse(line);
+  EXPECT_EQ(request["cloud"]["stamp_s"].get<double>(), 0.25);
+  EXPECT_EQ(request["cloud"]["points_R"][1][1].get<double>(), -0.2);
+  EXPECT_EQ(request["elevation_map"]["cells_x"], 2);
+  EXPECT_EQ(request["elevation_map"]["heights_m"][0][1].get<double>(), 0.05);
+  EXPECT_TRUE(request["elevation_map"]["heights_m"][0][2].is_null()) << "no point: null";
+  EXPECT_EQ(request["elevation_map"]["heights_m"][1][2].get<double>(), 0.3);
 }
 
 // The reply readers on text alone (they are also the `external_reply` fuzz target's body).
