@@ -18,6 +18,7 @@
 #include "hosting/api_adapter.hpp"
 #include "hosting/controller_factory.hpp"
 #include "hosting/external_controller.hpp"
+#include "runner/robot_geometry.hpp"
 #include "sensors/imu.hpp"
 #include "sensors/lidar.hpp"
 #include "sensors/lidar_config.hpp"
@@ -140,84 +141,6 @@ std::unique_ptr<api::Controller> make_trial_controller(const TrialSetup& setup,
     external->working_directory = fs::absolute(suite_dir);
   }
   return hosting::instantiate_controller(config, children);
-}
-
-/// A copy of `model` with every mass and inertia scaled (a heavier or lighter payload).
-robot::RobotModel scaled_model(const robot::RobotModel& model, double mass_scale) {
-  robot::RobotModel scaled = model;
-  for (robot::Link& link : scaled.links) {
-    link.mass_kg *= mass_scale;
-    link.inertia_L *= mass_scale;
-  }
-  return scaled;
-}
-
-/// Height of the robot's origin for a start pose at (x, y, yaw) with the joints at zero: the
-/// lowest height at which no vertex of any collision shape is below the terrain under it, plus
-/// a few millimetres so the robot settles without a drop. Taking every vertex (flipper tips
-/// included) means a start next to an obstacle puts the robot on it, never inside it.
-double start_height(const terrain::HeightOracle& oracle, const robot::RobotModel& model,
-                    const std::vector<core::Pose>& X_RL, double x, double y, double yaw) {
-  constexpr double kSettleGap_m = 0.004;
-  const core::Mat3 R_WR = core::rot_z(yaw);
-  double z = -std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < model.links.size(); ++i) {
-    for (const robot::CollisionShape& shape : model.links[i].collisions) {
-      for (const core::Vec3& p_L : shape.vertices_L) {
-        const core::Vec3 p_R = X_RL[i] * p_L;
-        const core::Vec3 offset_W = R_WR * p_R;
-        const double ground = oracle.height_at(x + offset_W.x(), y + offset_W.y());
-        if (std::isfinite(ground)) z = std::max(z, ground - offset_W.z());
-      }
-    }
-  }
-  if (!std::isfinite(z)) {
-    throw core::InputError("the start position (" + std::to_string(x) + ", " + std::to_string(y) +
-                           ") is not over the terrain");
-  }
-  return z + kSettleGap_m;
-}
-
-/// The robot's links as meshes for the ray scene (in link frames), so the robot occludes itself.
-/// The LiDAR's own housing is left out (empty mesh): the sensor sits inside it.
-std::vector<sensors::RayMesh> link_meshes(const robot::RobotModel& model) {
-  std::vector<sensors::RayMesh> meshes(model.links.size());
-  for (size_t i = 0; i < model.links.size(); ++i) {
-    if (static_cast<int>(i) == model.lidar_link) continue;
-    for (const robot::CollisionShape& shape : model.links[i].collisions) {
-      const uint32_t offset = static_cast<uint32_t>(meshes[i].vertices.size());
-      meshes[i].vertices.insert(meshes[i].vertices.end(), shape.vertices_L.begin(),
-                                shape.vertices_L.end());
-      for (const auto& t : shape.triangles) {
-        meshes[i].triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
-      }
-    }
-  }
-  return meshes;
-}
-
-/// The centre of the four flipper joint axes in R (the controller's map origin, Eq. 24).
-core::Vec3 flipper_joint_centre_R(const robot::RobotModel& model,
-                                  const std::vector<core::Pose>& X_RL) {
-  core::Vec3 sum = core::Vec3::Zero();
-  int count = 0;
-  for (int joint : model.flipper_joints) {
-    if (joint < 0) continue;
-    sum += X_RL[model.joints[joint].child_link].translation();
-    ++count;
-  }
-  return count > 0 ? core::Vec3(sum / count) : core::Vec3::Zero();
-}
-
-/// Centre of mass of the whole robot in W.
-core::Vec3 centre_of_mass_W(const robot::RobotModel& model, const std::vector<core::Pose>& X_WL) {
-  core::Vec3 sum = core::Vec3::Zero();
-  double mass = 0.0;
-  for (size_t i = 0; i < model.links.size(); ++i) {
-    sum += model.links[i].mass_kg * (X_WL[i] * model.links[i].com_L);
-    mass += model.links[i].mass_kg;
-  }
-  return mass > 0 ? core::Vec3(sum / mass) : core::Vec3(X_WL[model.root_link].translation());
 }
 
 }  // namespace
