@@ -138,76 +138,79 @@ void append_array(std::string& out, const double* values, int n) {
   out += ']';
 }
 
+namespace {
+
+/// `,"key":value` (the object's opening brace is written by the caller).
+void append_field(std::string& out, const char* key, double value) {
+  out += ",\"";
+  out += key;
+  out += "\":";
+  append_number(out, value);
+}
+void append_field(std::string& out, const char* key, const double* values, int n) {
+  out += ",\"";
+  out += key;
+  out += "\":";
+  append_array(out, values, n);
+}
+
+}  // namespace
+
 void write_tick_request(std::string& out, const api::TickInput& in, bool with_cloud, bool with_map,
                         const api::ElevationMap* map) {
-  std::string& m = out;
-  m.clear();
-  m += "{\"type\":\"tick\",\"time_s\":";
-  append_number(m, in.time_s);
-  m += ",\"roll_rad\":";
-  append_number(m, in.roll_rad);
-  m += ",\"pitch_rad\":";
-  append_number(m, in.pitch_rad);
-  m += ",\"angular_velocity_R\":";
-  append_array(m, in.angular_velocity_R, 3);
-  m += ",\"joint_angles_rad\":";
-  append_array(m, in.joint_angles_rad, 4);
-  m += ",\"joint_velocities_radps\":";
-  append_array(m, in.joint_velocities_radps, 4);
-  m += ",\"command\":{\"v_mps\":";
-  append_number(m, in.command_v_mps);
-  m += ",\"omega_radps\":";
-  append_number(m, in.command_omega_radps);
+  out = "{\"type\":\"tick\"";
+  append_field(out, "time_s", in.time_s);
+  append_field(out, "roll_rad", in.roll_rad);
+  append_field(out, "pitch_rad", in.pitch_rad);
+  append_field(out, "angular_velocity_R", in.angular_velocity_R, 3);
+  append_field(out, "joint_angles_rad", in.joint_angles_rad, 4);
+  append_field(out, "joint_velocities_radps", in.joint_velocities_radps, 4);
+  out += ",\"command\":{\"v_mps\":";
+  append_number(out, in.command_v_mps);
+  append_field(out, "omega_radps", in.command_omega_radps);
   const api::Kinematics& k = *in.kinematics;
-  m += "},\"kinematics\":{\"body_length_m\":";
-  append_number(m, k.body_length_m);
-  m += ",\"body_width_m\":";
-  append_number(m, k.body_width_m);
-  m += ",\"flipper_length_m\":";
-  append_number(m, k.flipper_length_m);
-  m += ",\"flipper_width_m\":";
-  append_number(m, k.flipper_width_m);
-  m += ",\"pulley_radius_m\":";
-  append_number(m, k.pulley_radius_m);
-  m += ",\"joint_centre_R\":";
-  append_array(m, k.joint_centre_R, 3);
-  m += '}';
+  out += "},\"kinematics\":{\"body_length_m\":";
+  append_number(out, k.body_length_m);
+  append_field(out, "body_width_m", k.body_width_m);
+  append_field(out, "flipper_length_m", k.flipper_length_m);
+  append_field(out, "flipper_width_m", k.flipper_width_m);
+  append_field(out, "pulley_radius_m", k.pulley_radius_m);
+  append_field(out, "joint_centre_R", k.joint_centre_R, 3);
+  out += '}';
   if (with_cloud) {
-    m += ",\"cloud\":";
+    out += ",\"cloud\":";
     if (in.cloud_xyz_R == nullptr) {
-      m += "null";
+      out += "null";
     } else {
-      m += "{\"stamp_s\":";
-      append_number(m, in.cloud_stamp_s);
-      m += ",\"points_R\":[";
+      out += "{\"stamp_s\":";
+      append_number(out, in.cloud_stamp_s);
+      out += ",\"points_R\":[";
       for (size_t i = 0; i < in.cloud_size; ++i) {
-        if (i > 0) m += ',';
-        append_array(m, in.cloud_xyz_R + 3 * i, 3);
+        if (i > 0) out += ',';
+        append_array(out, in.cloud_xyz_R + 3 * i, 3);
       }
-      m += "]}";
+      out += "]}";
     }
   }
   if (with_map) {
-    m += ",\"elevation_map\":";
+    out += ",\"elevation_map\":";
     if (map == nullptr) {
-      m += "null";
+      out += "null";
     } else {
-      m += "{\"cells_x\":" + std::to_string(map->cells_x) +
-           ",\"cells_y\":" + std::to_string(map->cells_y) + ",\"resolution_m\":";
-      append_number(m, map->resolution_m);
-      m += ",\"x0_m\":";
-      append_number(m, map->x0_m);
-      m += ",\"y0_m\":";
-      append_number(m, map->y0_m);
-      m += ",\"heights_m\":[";  // one list per x row, null where no point fell
+      out += "{\"cells_x\":" + std::to_string(map->cells_x) +
+             ",\"cells_y\":" + std::to_string(map->cells_y);
+      append_field(out, "resolution_m", map->resolution_m);
+      append_field(out, "x0_m", map->x0_m);
+      append_field(out, "y0_m", map->y0_m);
+      out += ",\"heights_m\":[";  // one list per x row, null where no point fell
       for (size_t i = 0; i < map->cells_x; ++i) {
-        if (i > 0) m += ',';
-        append_array(m, map->heights_m + i * map->cells_y, static_cast<int>(map->cells_y));
+        if (i > 0) out += ',';
+        append_array(out, map->heights_m + i * map->cells_y, static_cast<int>(map->cells_y));
       }
-      m += "]}";
+      out += "]}";
     }
   }
-  m += "}\n";
+  out += "}\n";
 }
 
 }  // namespace crawlbench::hosting
