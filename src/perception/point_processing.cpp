@@ -101,52 +101,75 @@ void voxelize(const std::vector<core::Vec3>& points_B, double voxel_m, double ex
 
 LayerData dilated_elevation(const GridGeometry& geometry, const std::vector<core::Vec3>& points_B,
                             const DilationShape& shape) {
+  constexpr double kUnreached = -std::numeric_limits<double>::infinity();
   const double a = geometry.resolution();
   const double half_cell = 0.5 * a;
   const double r = shape.radius_m;
   const double r2 = r * r;
   const double half_w = 0.5 * shape.width_m;
-  LayerData h = LayerData::Constant(geometry.size_x(), geometry.size_y(),
-                                    -std::numeric_limits<double>::infinity());
   const int n_x = geometry.size_x();
   const int n_y = geometry.size_y();
+  const int c_x = (n_x - 1) / 2, c_y = (n_y - 1) / 2;
+  // Eq. 1's height over a cell depends on dx alone, and in y a cylinder reaches a contiguous
+  // run of rows. So each point writes its column heights once, into the row where its run
+  // starts, in a layer per run length; a maximum over each run then gives every cell the
+  // maximum over exactly the points that reach it, as writing every cell of every run would.
+  // A maximum is exact, so the map is the same to the last bit (tests/perception:
+  // DilatedElevation.SameToTheLastBitAsWritingEveryCell), at a third of the writes.
+  std::vector<LayerData> run_starts(static_cast<size_t>(n_y) + 1);  // by run length
   // The index span of one cylinder is at most 2·(r_p + α/2)/α + 1 cells (+1 for the slack).
   std::vector<double> column_z(static_cast<size_t>(2 * std::ceil((r + half_cell) / a) + 3));
+  auto reaches_row = [&](const core::Vec3& m, int j) {
+    // y: the cylinder spans [m_y − w_f/2, m_y + w_f/2]; it reaches the footprint when the
+    // distance from m_y to it is at most w_f/2.
+    return !(std::max(0.0, std::abs(geometry.cell_y(j) - m.y()) - half_cell) > half_w);
+  };
   for (const core::Vec3& m : points_B) {
-    // Exactly the cells whose footprint comes within r_p (x) and w_f/2 (y) of the point:
-    // |x_c − m_x| ≤ r_p + α/2 and |y_c − m_y| ≤ w_f/2 + α/2.
-    const int c_x = (n_x - 1) / 2, c_y = (n_y - 1) / 2;
+    // The cells whose footprint comes within r_p (x) and w_f/2 (y) of the point, with a slack
+    // of 1e-9 cells; the exact test of each row and column follows.
     const int i_lo =
         std::max(0, static_cast<int>(std::ceil((m.x() - r - half_cell) / a - 1e-9)) + c_x);
     const int i_hi =
         std::min(n_x - 1, static_cast<int>(std::floor((m.x() + r + half_cell) / a + 1e-9)) + c_x);
-    const int j_lo =
+    int j_lo =
         std::max(0, static_cast<int>(std::ceil((m.y() - half_w - half_cell) / a - 1e-9)) + c_y);
-    const int j_hi = std::min(
+    int j_hi = std::min(
         n_y - 1, static_cast<int>(std::floor((m.y() + half_w + half_cell) / a + 1e-9)) + c_y);
+    // The distance to a row's footprint grows away from m_y, so the rows reached are a run.
+    while (j_lo <= j_hi && !reaches_row(m, j_lo)) ++j_lo;
+    while (j_hi >= j_lo && !reaches_row(m, j_hi)) --j_hi;
     if (i_lo > i_hi || j_lo > j_hi) continue;
-    // The height over column i depends on dx only (Eq. 1 has no y term): one sqrt per column.
     const int n_i = i_hi - i_lo + 1;
     assert(n_i <= static_cast<int>(column_z.size()));
     for (int di = 0; di < n_i; ++di) {
       const double dx = std::max(0.0, std::abs(geometry.cell_x(i_lo + di) - m.x()) - half_cell);
       // Upper half of the circle r_p(cos θ, sin θ) in the x–z plane (Eq. 1); −∞: not reached.
-      column_z[di] =
-          dx > r ? -std::numeric_limits<double>::infinity() : m.z() + std::sqrt(r2 - dx * dx);
+      column_z[di] = dx > r ? kUnreached : m.z() + std::sqrt(r2 - dx * dx);
     }
-    for (int j = j_lo; j <= j_hi; ++j) {
-      // y: the cylinder spans [m_y − w_f/2, m_y + w_f/2]; it reaches the footprint when the
-      // distance from m_y to it is at most w_f/2.
-      const double dy = std::max(0.0, std::abs(geometry.cell_y(j) - m.y()) - half_cell);
-      if (dy > half_w) continue;
-      for (int di = 0; di < n_i; ++di) {
-        double& cell = h(i_lo + di, j);
-        if (column_z[di] > cell) cell = column_z[di];
+    LayerData& starts = run_starts[static_cast<size_t>(j_hi - j_lo + 1)];
+    if (starts.size() == 0) starts = LayerData::Constant(n_x, n_y, kUnreached);
+    double* start_column = &starts(i_lo, j_lo);  // column-major: i runs contiguously
+    for (int di = 0; di < n_i; ++di) {
+      if (column_z[di] > start_column[di]) start_column[di] = column_z[di];
+    }
+  }
+  LayerData h = LayerData::Constant(n_x, n_y, kUnreached);
+  for (size_t length = 1; length < run_starts.size(); ++length) {
+    const LayerData& starts = run_starts[length];
+    if (starts.size() == 0) continue;
+    for (int j0 = 0; j0 < n_y; ++j0) {
+      const double* from = &starts(0, j0);
+      const int j_end = std::min(n_y, j0 + static_cast<int>(length));
+      for (int j = j0; j < j_end; ++j) {
+        double* to = &h(0, j);
+        for (int i = 0; i < n_x; ++i) {
+          if (from[i] > to[i]) to[i] = from[i];
+        }
       }
     }
   }
   // No cylinder reached the cell: no data.
-  h = (h == -std::numeric_limits<double>::infinity()).select(kNoData, h);
+  h = (h == kUnreached).select(kNoData, h);
   return h;
 }
 

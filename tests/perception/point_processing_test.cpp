@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
+#include "core/rng.hpp"
 #include "perception/terrain_map.hpp"
 #include "synthetic_terrain.hpp"
 
@@ -98,6 +100,72 @@ TEST(DilatedElevation, OffCentrePointAndHighestWins) {
   EXPECT_NEAR(h(5, 5), std::sqrt(0.082 * 0.082 - 0.01 * 0.01), 1e-12);
   // x = 0.12 (footprint from 0.10): 0.07 away.
   EXPECT_NEAR(h(8, 5), std::sqrt(0.082 * 0.082 - 0.07 * 0.07), 1e-12);
+}
+
+// The map as the first version computed it, writing every cell of every point's reach: the
+// reference the run-length form must reproduce to the last bit.
+LayerData dilated_elevation_cell_by_cell(const GridGeometry& g, const std::vector<Vec3>& points,
+                                         const DilationShape& shape) {
+  const double a = g.resolution(), half_cell = 0.5 * a, r = shape.radius_m;
+  const double half_w = 0.5 * shape.width_m;
+  LayerData h = LayerData::Constant(g.size_x(), g.size_y(), -INFINITY);
+  const int c_x = (g.size_x() - 1) / 2, c_y = (g.size_y() - 1) / 2;
+  for (const Vec3& m : points) {
+    const int i_lo =
+        std::max(0, static_cast<int>(std::ceil((m.x() - r - half_cell) / a - 1e-9)) + c_x);
+    const int i_hi = std::min(
+        g.size_x() - 1, static_cast<int>(std::floor((m.x() + r + half_cell) / a + 1e-9)) + c_x);
+    const int j_lo =
+        std::max(0, static_cast<int>(std::ceil((m.y() - half_w - half_cell) / a - 1e-9)) + c_y);
+    const int j_hi =
+        std::min(g.size_y() - 1,
+                 static_cast<int>(std::floor((m.y() + half_w + half_cell) / a + 1e-9)) + c_y);
+    for (int j = j_lo; j <= j_hi; ++j) {
+      if (std::max(0.0, std::abs(g.cell_y(j) - m.y()) - half_cell) > half_w) continue;
+      for (int i = i_lo; i <= i_hi; ++i) {
+        const double dx = std::max(0.0, std::abs(g.cell_x(i) - m.x()) - half_cell);
+        const double z = dx > r ? -INFINITY : m.z() + std::sqrt(r * r - dx * dx);
+        if (z > h(i, j)) h(i, j) = z;
+      }
+    }
+  }
+  return (h == -INFINITY).select(kNoData, h);
+}
+
+TEST(DilatedElevation, SameToTheLastBitAsWritingEveryCell) {
+  struct Case {
+    GridGeometry geometry;
+    DilationShape shape;
+  };
+  const std::vector<Case> cases = {
+      {GridGeometry(1.0, 0.5, 0.05), DilationShape{0.082, 0.091}},  // the controller's map
+      {GridGeometry(0.2, 0.2, 0.04), DilationShape{0.082, 0.091}},
+      {GridGeometry(0.61, 0.37, 0.03), DilationShape{0.05, 0.3}},  // long runs in y
+      {GridGeometry(0.5, 0.5, 0.1), DilationShape{0.2, 0.0}},      // a line in y
+  };
+  core::Rng rng(17);
+  for (const Case& c : cases) {
+    // Points over the map and beyond its edges (clipped reach), some on cell boundaries.
+    std::vector<Vec3> points;
+    const double half_x = 0.5 * c.geometry.size_x() * c.geometry.resolution() + 0.3;
+    const double half_y = 0.5 * c.geometry.size_y() * c.geometry.resolution() + 0.3;
+    for (int k = 0; k < 4000; ++k) {
+      points.emplace_back(rng.uniform(-half_x, half_x), rng.uniform(-half_y, half_y),
+                          rng.uniform(-0.3, 0.5));
+    }
+    for (int k = 0; k < 200; ++k) {
+      const double a = c.geometry.resolution();
+      points.emplace_back(a * (std::round(rng.uniform(-10, 10)) + 0.5),
+                          a * (std::round(rng.uniform(-10, 10)) + 0.5), rng.uniform(-0.3, 0.5));
+    }
+    const LayerData fast = dilated_elevation(c.geometry, points, c.shape);
+    const LayerData reference = dilated_elevation_cell_by_cell(c.geometry, points, c.shape);
+    ASSERT_EQ(fast.rows(), reference.rows());
+    ASSERT_EQ(fast.cols(), reference.cols());
+    EXPECT_EQ(std::memcmp(fast.data(), reference.data(), sizeof(double) * fast.size()), 0)
+        << "resolution " << c.geometry.resolution();
+    EXPECT_GT((fast == fast).count(), fast.size() / 2) << "most cells are reached";
+  }
 }
 
 // The map of a tilted robot equals that of a level robot at the same place and heading,
