@@ -8,12 +8,19 @@ TrialExecutor::TrialExecutor(const SuiteSpec& suite, const TrialRunner& runner,
   options_.cancel = &stop_;
   const int jobs = options.jobs > 0 ? options.jobs : default_jobs();
   for (int i = 0; i < jobs; ++i) resources_.push_back(std::make_unique<WorkerResources>());
-  for (auto& resources : resources_) {
-    threads_.emplace_back([this, worker = resources.get()] { work(*worker); });
+  try {
+    for (auto& resources : resources_) {
+      threads_.emplace_back([this, worker = resources.get()] { work(*worker); });
+    }
+  } catch (...) {
+    // No thread for every worker (the process's thread limit): the destructor will not run, so
+    // end the threads already started here, or their std::thread would terminate the process.
+    close_and_join();
+    throw;
   }
 }
 
-TrialExecutor::~TrialExecutor() {
+void TrialExecutor::close_and_join() {
   stop();
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -21,6 +28,11 @@ TrialExecutor::~TrialExecutor() {
   }
   queued_cv_.notify_all();
   for (std::thread& thread : threads_) thread.join();
+  threads_.clear();
+}
+
+TrialExecutor::~TrialExecutor() {
+  close_and_join();
   // The workers are gone; their resources (an external child told to exit) go after them.
   resources_.clear();
 }

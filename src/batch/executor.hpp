@@ -55,6 +55,7 @@ class TrialExecutor {
 
  private:
   void work(WorkerResources& resources);
+  void close_and_join();
 
   const SuiteSpec& suite_;
   const TrialRunner& runner_;
