@@ -44,6 +44,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+# Boost.Math (header-only) for the statistics' special functions and quantiles.
+find_package(Boost 1.74 REQUIRED)
 if(CRAWLBENCH_WITH_MPI)
   find_package(MPI COMPONENTS CXX)
 endif()

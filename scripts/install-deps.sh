@@ -23,6 +23,8 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libsqlite3-dev libpng-dev
   # parallelism
   libtbb-dev libopenmpi-dev openmpi-bin
+  # statistics: quantiles and special functions
+  libboost-math-dev
   # a local single-node Slurm for the tests of scripts/slurm (scripts/slurm/local-cluster.sh)
   slurm-wlm munge
   # tests and benchmarks

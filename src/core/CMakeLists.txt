@@ -9,7 +9,7 @@ add_custom_target(crawlbench_build_info
 
 crawlbench_library(core
   SOURCES config_document.cpp config_reader.cpp files.cpp mesh_import.cpp rng.cpp statistics.cpp text.cpp ${build_info_cpp}
-  DEPS Eigen3::Eigen yaml-cpp assimp::assimp)
+  DEPS Eigen3::Eigen yaml-cpp assimp::assimp Boost::headers)
 add_dependencies(crawlbench_core crawlbench_build_info)
 # Where `cmake --install` puts assets, terrains and configs: the last place
 # core::resolve_data_path looks.

@@ -1,6 +1,8 @@
 #include "core/statistics.hpp"
 
 #include <algorithm>
+#include <boost/math/distributions/normal.hpp>
+#include <boost/math/special_functions/beta.hpp>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -21,38 +23,7 @@ std::string format_value(double x) {
 
 double normal_quantile(double p) {
   if (!(p > 0.0 && p < 1.0)) throw std::invalid_argument("normal_quantile: p must be in (0, 1)");
-  // Acklam's coefficients.
-  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
-                                 -2.759285104469687e+02, 1.383577518672690e+02,
-                                 -3.066479806614716e+01, 2.506628277459239e+00};
-  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02,
-                                 -1.556989798598866e+02, 6.680131188771972e+01,
-                                 -1.328068155288572e+01};
-  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01,
-                                 -2.400758277161838e+00, -2.549732539343734e+00,
-                                 4.374664141464968e+00,  2.938163982698783e+00};
-  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01,
-                                 2.445134137142996e+00, 3.754408661907416e+00};
-  constexpr double kLow = 0.02425;
-  double x = 0.0;
-  if (p < kLow) {
-    const double q = std::sqrt(-2.0 * std::log(p));
-    x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
-        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
-  } else if (p <= 1.0 - kLow) {
-    const double q = p - 0.5;
-    const double r = q * q;
-    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
-        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
-  } else {
-    const double q = std::sqrt(-2.0 * std::log(1.0 - p));
-    x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
-        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
-  }
-  // One Halley step on Phi(x) - p brings the relative error to machine precision.
-  const double e = 0.5 * std::erfc(-x / std::sqrt(2.0)) - p;
-  const double u = e * std::sqrt(2.0 * M_PI) * std::exp(x * x / 2.0);
-  return x - u / (1.0 + x * u / 2.0);
+  return boost::math::quantile(boost::math::normal_distribution<double>(), p);
 }
 
 Interval wilson_interval(size_t successes, size_t trials, double confidence) {
@@ -71,38 +42,7 @@ Interval wilson_interval(size_t successes, size_t trials, double confidence) {
 double incomplete_beta(double a, double b, double x) {
   if (x <= 0.0) return 0.0;
   if (x >= 1.0) return 1.0;
-  // The continued fraction converges fast for x < (a + 1)/(a + b + 2); use the symmetry
-  // I_x(a, b) = 1 - I_{1-x}(b, a) otherwise.
-  if (x > (a + 1.0) / (a + b + 2.0)) return 1.0 - incomplete_beta(b, a, 1.0 - x);
-  const double log_front =
-      std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
-  constexpr double kTiny = 1e-300;
-  constexpr double kEpsilon = 1e-15;
-  double c = 1.0;
-  double d = 1.0 - (a + b) * x / (a + 1.0);
-  if (std::fabs(d) < kTiny) d = kTiny;
-  d = 1.0 / d;
-  double f = d;
-  for (int m = 1; m <= 500; ++m) {
-    const double m2 = 2.0 * m;
-    double numerator = m * (b - m) * x / ((a + m2 - 1.0) * (a + m2));
-    d = 1.0 + numerator * d;
-    if (std::fabs(d) < kTiny) d = kTiny;
-    c = 1.0 + numerator / c;
-    if (std::fabs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    f *= d * c;
-    numerator = -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1.0));
-    d = 1.0 + numerator * d;
-    if (std::fabs(d) < kTiny) d = kTiny;
-    c = 1.0 + numerator / c;
-    if (std::fabs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    const double delta = d * c;
-    f *= delta;
-    if (std::fabs(delta - 1.0) < kEpsilon) break;
-  }
-  return std::exp(log_front) * f / a;
+  return boost::math::ibeta(a, b, x);
 }
 
 double demonstrated_reliability(size_t trials, size_t failures, double confidence) {
@@ -114,19 +54,8 @@ double demonstrated_reliability(size_t trials, size_t failures, double confidenc
   const double n = static_cast<double>(trials);
   const double s = n - static_cast<double>(failures);
   if (failures == 0) return std::pow(1.0 - confidence, 1.0 / n);
-  // P(successes >= s | R) = I_R(s, f + 1) rises monotonically in R; find where it is 1 - C.
-  const double target = 1.0 - confidence;
-  const double f1 = static_cast<double>(failures) + 1.0;
-  double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    if (incomplete_beta(s, f1, mid) < target) {
-      lo = mid;
-    } else {
-      hi = mid;
-    }
-  }
-  return 0.5 * (lo + hi);
+  // P(successes >= s | R) = I_R(s, f + 1) rises monotonically in R: the R where it is 1 - C.
+  return boost::math::ibeta_inv(s, static_cast<double>(failures) + 1.0, 1.0 - confidence);
 }
 
 std::optional<double> percentile(std::span<const double> values, double p) {

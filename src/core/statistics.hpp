@@ -16,23 +16,22 @@ struct Interval {
   double upper = 1.0;
 };
 
-/// The standard normal quantile z with P(Z <= z) = p, for p in (0, 1) (Acklam's rational
-/// approximation refined by one Halley step: |error| < 1e-15).
+/// The standard normal quantile z with P(Z <= z) = p, for p in (0, 1) (Boost.Math).
 double normal_quantile(double p);
 
 /// Wilson score interval of k successes in n trials at two-sided confidence `confidence`
 /// (0.95 gives z = 1.95996). Wilson, JASA 22 (1927). n = 0 gives [0, 1]: no evidence.
 Interval wilson_interval(size_t successes, size_t trials, double confidence = 0.95);
 
-/// Regularised incomplete beta function I_x(a, b), a, b > 0, x in [0, 1] (continued fraction
-/// of Numerical Recipes §6.4, modified Lentz).
+/// Regularised incomplete beta function I_x(a, b), a, b > 0, x in [0, 1] (Boost.Math's ibeta).
 double incomplete_beta(double a, double b, double x);
 
 /// The reliability demonstrated at one-sided confidence C by n trials with f failures: the
 /// exact (Clopper–Pearson) lower confidence bound R_L of the success probability, i.e. the
 /// R for which P(at most f failures | R) = 1 − C. With f = 0 it is (1 − C)^(1/n) (the
 /// "success run" formula). This is how the NIST/ASTM E54.09 response-robot test methods state
-/// results: "reliability R_L demonstrated at confidence C". n = 0 gives 0.
+/// results: "reliability R_L demonstrated at confidence C". n = 0 gives 0. (Boost.Math's
+/// ibeta_inv solves I_R(n − f, f + 1) = 1 − C.)
 double demonstrated_reliability(size_t trials, size_t failures, double confidence);
 
 /// The p-th percentile (p in [0, 100]) of `values`, by linear interpolation between closest
