@@ -5,6 +5,7 @@
 #include "study/run.hpp"
 
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/mount.h>
 #include <sys/wait.h>
@@ -641,24 +642,41 @@ TEST_F(Batch, SigkillDuringAnAtomicWriteLeavesTheOldFileOrTheNewOne) {
   core::write_file_atomically(file, old_content);
   size_t saw_new = 0;
   for (int round = 0; round < 12; ++round) {
+    // The child says after each write it finished; odd rounds kill it only after one, inside a
+    // later write, so that renames are seen however slow the machine (under TSan a write took
+    // longer than the longest fixed wait).
+    int finished_fds[2];
+    ASSERT_EQ(::pipe(finished_fds), 0);
     const pid_t child = fork();
     ASSERT_GE(child, 0);
     if (child == 0) {
-      for (;;) core::write_file_atomically(file, new_content);
+      ::close(finished_fds[0]);
+      for (;;) {
+        core::write_file_atomically(file, new_content);
+        if (::write(finished_fds[1], "w", 1) != 1) _exit(1);
+      }
+    }
+    ::close(finished_fds[1]);
+    if (round % 2 == 1) {
+      pollfd ready{finished_fds[0], POLLIN, 0};
+      ASSERT_EQ(::poll(&ready, 1, 120000), 1) << "the child finished no write in 120 s";
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2 + 7 * round));
     kill(child, SIGKILL);
     int status = 0;
     waitpid(child, &status, 0);
+    ::close(finished_fds[0]);
     ASSERT_TRUE(WIFSIGNALED(status));
     const std::string now = crawlbench::testing::read_text(file);
     ASSERT_TRUE(now == old_content || now == new_content)
         << "round " << round << ": a torn file of " << now.size() << " bytes";
     saw_new += now == new_content;
+    if (round % 2 == 1) {
+      EXPECT_TRUE(now == new_content) << "round " << round << ": a finished write";
+    }
     core::write_file_atomically(file, old_content);
   }
-  // The later rounds give the child time to finish a write: the test saw renames happen.
-  EXPECT_GT(saw_new, 0u);
+  EXPECT_GE(saw_new, 6u);
 }
 
 /// A tmpfs of `size` mounted at `dir` for the test's life (needs root, as CI runs).
