@@ -6,7 +6,6 @@
 #include <ctime>
 #include <fstream>
 #include <map>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -305,7 +304,6 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
   scheduler.wall_time_limit_s = options.wall_time_limit_s.value_or(suite.wall_time_limit_s);
   scheduler.record_trajectories = record_any;
   scheduler.cancel = cancel;
-  std::mutex count_mutex;
   const FinishedCallback on_finished = [&](FinishedTrial&& done) {
     const bool success = done.record.value("outcome", "") == "success";
     if (options.record == RecordMode::kAll ||
@@ -319,10 +317,7 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
       }
     }
     writer.append(done.record);
-    {
-      std::lock_guard<std::mutex> lock(count_mutex);
-      ++report.trials_run;
-    }
+    ++report.trials_run;
     progress.finished(success);
   };
   try {

@@ -19,9 +19,10 @@
 namespace crawlbench::study {
 
 /// Runs the trials still to do of a run whose output folder `output_dir` is ready, calling
-/// `on_finished` once per finished trial (from any thread, concurrently). The default is
-/// run_trials in this process; the MPI mode (mpi_run.hpp) hands them to other ranks.
-using TrialExecutor = std::function<void(
+/// `on_finished` once per finished trial, from the thread that called it (never concurrently).
+/// The default is run_trials in this process; the MPI mode (mpi_run.hpp) hands them to other
+/// ranks.
+using RunExecutor = std::function<void(
     const batch::SuiteSpec& suite, const std::vector<batch::TrialRef>& todo,
     const batch::TrialRunner& runner, const batch::SchedulerOptions& options,
     const std::filesystem::path& output_dir, const batch::FinishedCallback& on_finished)>;
@@ -44,7 +45,7 @@ struct RunOptions {
   std::optional<double> wall_time_limit_s;  ///< overrides the suite's limits.wall_time_s
   std::vector<std::filesystem::path> terrain_dirs;
   std::string command_line;  ///< stored in run.json
-  TrialExecutor executor;    ///< empty = run_trials (this process)
+  RunExecutor executor;      ///< empty = run_trials (this process)
   /// Merged into run.json (e.g. the MPI mode's {"mpi": {"ranks": N}}).
   nlohmann::json extra_context = nlohmann::json::object();
 };
