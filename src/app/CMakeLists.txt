@@ -1,5 +1,6 @@
 crawlbench_library(app_commands
-  SOURCES bench_command.cpp config_kinds.cpp gate_command.cpp list_command.cpp merge_command.cpp
+  SOURCES bench_command.cpp config_kinds.cpp frontier_command.cpp gate_command.cpp list_command.cpp
+          merge_command.cpp
           registry.cpp replay_command.cpp report_command.cpp run_command.cpp terrain_command.cpp
           validate_command.cpp version_command.cpp
   DEPS crawlbench::core crawlbench::terrain crawlbench::robot crawlbench::sim

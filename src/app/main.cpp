@@ -6,6 +6,7 @@
 
 #include "app/bench_command.hpp"
 #include "app/commands.hpp"
+#include "app/frontier_command.hpp"
 #include "app/gate_command.hpp"
 #include "app/merge_command.hpp"
 #include "app/replay_command.hpp"
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   crawlbench::app::add_list_command(app, result);
   crawlbench::app::add_validate_command(app, result);
   crawlbench::app::add_run_command(app, result);
+  crawlbench::app::add_frontier_command(app, result);
   crawlbench::app::add_merge_command(app, result);
   crawlbench::app::add_gate_command(app, result);
   crawlbench::app::add_terrain_command(app, result);

@@ -33,7 +33,49 @@ extern "C" void on_sigterm(int sig) { g_terminated_by.store(sig); }
 
 }  // namespace
 
+InterruptScope::InterruptScope() {
+  g_interrupted.store(false);
+  previous_ = std::signal(SIGINT, on_sigint);
+}
+
+InterruptScope::~InterruptScope() { std::signal(SIGINT, previous_); }
+
+const std::atomic<bool>* InterruptScope::flag() const { return &g_interrupted; }
+
 batch::RunnerFactory default_runner_factory() { return runner::simulation_runner_factory(); }
+
+void RunFolderFlags::apply(study::RunOptions& options) const {
+  options.output_dir = output;
+  options.jobs = jobs;
+  options.isolate = isolate;
+  options.record = study::record_mode_from_string(record);
+  options.resume = resume;
+  if (wall_limit_s >= 0) options.wall_time_limit_s = wall_limit_s;
+  for (const auto& d : terrain_dirs) options.terrain_dirs.emplace_back(d);
+  if (quiet) options.progress = study::ProgressMode::kQuiet;
+}
+
+void add_run_folder_flags(CLI::App* command, RunFolderFlags& flags,
+                          const std::string& default_output, const std::string& resume_help) {
+  command->add_option("-o,--output", flags.output,
+                      "Output folder (default " + default_output + ")");
+  command->add_option("-j,--jobs", flags.jobs, "Parallel workers (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_flag("--isolate", flags.isolate,
+                    "Run each trial in a worker process, so a crash is recorded, not fatal");
+  command
+      ->add_option("--record", flags.record,
+                   "Save 20 Hz trajectories: all, failures or none (default none)")
+      ->check(CLI::IsMember({"all", "failures", "none"}));
+  command->add_flag("--resume", flags.resume, resume_help);
+  command
+      ->add_option("--wall-limit", flags.wall_limit_s,
+                   "Wall-clock limit per trial in seconds (default: the suite's limits)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--terrain-dir", flags.terrain_dirs,
+                      "Extra folder to look up 'terrain: NAME' in (repeatable)");
+  command->add_flag("-q,--quiet", flags.quiet, "No progress output");
+}
 
 void add_run_command(CLI::App& app, CommandResult& result) {
   add_run_command(app, result, default_runner_factory());
@@ -45,20 +87,14 @@ void add_run_command(CLI::App& app, CommandResult& result, batch::RunnerFactory 
       "Run a suite's trials in parallel and write trials.jsonl, trials.csv, summary.json, "
       "summary.md and the suite as run into the output folder; print the summary table");
   auto options = std::make_shared<study::RunOptions>();
+  auto flags = std::make_shared<RunFolderFlags>();
   auto suite = std::make_shared<std::string>();
-  auto output = std::make_shared<std::string>();
   auto shard = std::make_shared<std::string>();
-  auto record = std::make_shared<std::string>("none");
   auto trials = std::make_shared<int64_t>(-1);
-  auto wall = std::make_shared<double>(-1.0);
-  auto quiet = std::make_shared<bool>(false);
   auto mpi = std::make_shared<bool>(false);
-  auto terrain_dirs = std::make_shared<std::vector<std::string>>();
   command->add_option("suite", *suite, "The suite file (kind: suite)")->required();
-  command->add_option("-o,--output", *output,
-                      "Output folder (default results/<suite>-<UTC timestamp>/)");
-  command->add_option("-j,--jobs", options->jobs, "Parallel workers (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  add_run_folder_flags(command, *flags, "results/<suite>-<UTC timestamp>/",
+                       "Continue a run in the output folder: skip the trials already recorded");
   command->add_flag("--list", options->list, "Print the expanded trials and run nothing");
   command->add_option(
       "--filter", options->selection.filter,
@@ -72,21 +108,6 @@ void add_run_command(CLI::App& app, CommandResult& result, batch::RunnerFactory 
                       "Run one trial by id (scenario#index), e.g. to re-run a failure");
   command->add_option("--shard", *shard,
                       "Run shard I of N (I/N, 0 <= I < N): every N-th trial from the I-th");
-  command->add_flag("--isolate", options->isolate,
-                    "Run each trial in a worker process, so a crash is recorded, not fatal");
-  command
-      ->add_option("--record", *record,
-                   "Save 20 Hz trajectories: all, failures or none (default none)")
-      ->check(CLI::IsMember({"all", "failures", "none"}));
-  command->add_flag("--resume", options->resume,
-                    "Continue a run in the output folder: skip the trials already recorded");
-  command
-      ->add_option("--wall-limit", *wall,
-                   "Wall-clock limit per trial in seconds (default: the suite's limits)")
-      ->check(CLI::NonNegativeNumber);
-  command->add_option("--terrain-dir", *terrain_dirs,
-                      "Extra folder to look up 'terrain: NAME' in (repeatable)");
-  command->add_flag("-q,--quiet", *quiet, "No progress output");
   command->add_flag("--mpi", *mpi,
                     "One run over the ranks of an MPI job (mpirun -np N crawlbench run ... --mpi): "
                     "rank 0 hands out trials and writes the outputs, every rank runs -j workers");
@@ -102,15 +123,11 @@ void add_run_command(CLI::App& app, CommandResult& result, batch::RunnerFactory 
   command->callback([=, &result]() {
     study::RunOptions o = *options;
     o.suite_file = *suite;
-    o.output_dir = *output;
+    flags->apply(o);
     if (*trials > 0) o.selection.trials = static_cast<uint64_t>(*trials);
     if (!shard->empty()) {
       std::tie(o.selection.shard_index, o.selection.shard_count) = batch::parse_shard(*shard);
     }
-    o.record = study::record_mode_from_string(*record);
-    if (*wall >= 0) o.wall_time_limit_s = *wall;
-    for (const auto& d : *terrain_dirs) o.terrain_dirs.emplace_back(d);
-    if (*quiet) o.progress = study::ProgressMode::kQuiet;
     o.command_line = "crawlbench run " + *suite;
     batch::RunnerFactory run_factory = factory;
     std::shared_ptr<runner::MapDumper> dumper;
@@ -131,10 +148,9 @@ void add_run_command(CLI::App& app, CommandResult& result, batch::RunnerFactory 
       // The dump needs the physics runner's ticks, whatever runner the command was given.
       run_factory = runner::simulation_runner_factory(runner::map_dump_observer(dumper));
     }
-    g_interrupted.store(false);
-    auto previous = std::signal(SIGINT, on_sigint);
+    const InterruptScope interrupt;
     study::RunReport report;
-    try {
+    {
       if (*mpi) {
 #ifdef CRAWLBENCH_HAVE_MPI
         g_terminated_by.store(0);
@@ -155,11 +171,7 @@ void add_run_command(CLI::App& app, CommandResult& result, batch::RunnerFactory 
       } else {
         report = study::run_suite(o, run_factory, std::cout, std::cerr, &g_interrupted);
       }
-    } catch (...) {
-      std::signal(SIGINT, previous);
-      throw;
     }
-    std::signal(SIGINT, previous);
     if (dumper && !o.list) {
       std::cerr << "maps: " << dumper->written() << " dumps in " << dumper->directory().string()
                 << "/\n";

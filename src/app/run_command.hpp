@@ -2,14 +2,47 @@
 /// `crawlbench run SUITE`: runs a suite's trials in parallel and writes its results.
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 
 #include "app/commands.hpp"
 #include "batch/trial.hpp"
+#include "study/run.hpp"
 
 namespace crawlbench::app {
 
 /// The runner of real trials (sim + sensors + control): runner::SimulationRunner.
 batch::RunnerFactory default_runner_factory();
+
+/// While it lives, SIGINT sets `flag()` (the batch then stops cleanly, keeping what finished)
+/// instead of ending the process; a second Ctrl-C ends it at once.
+class InterruptScope {
+ public:
+  InterruptScope();
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+  const std::atomic<bool>* flag() const;
+
+ private:
+  void (*previous_)(int);
+};
+
+/// The options of every command that runs trials into a results folder (`run`, `frontier`):
+/// -o, -j, --isolate, --record, --resume, --wall-limit, --terrain-dir, -q.
+struct RunFolderFlags {
+  std::string output;
+  int jobs = 0;
+  bool isolate = false;
+  std::string record = "none";
+  bool resume = false;
+  double wall_limit_s = -1.0;
+  std::vector<std::string> terrain_dirs;
+  bool quiet = false;
+  /// Copies them into `options` (throws core::InputError for a bad value).
+  void apply(study::RunOptions& options) const;
+};
+void add_run_folder_flags(CLI::App* command, RunFolderFlags& flags,
+                          const std::string& default_output, const std::string& resume_help);
 
 void add_run_command(CLI::App& app, CommandResult& result);
 /// As above with another runner (tests use a synthetic one).

@@ -162,6 +162,12 @@ std::string record_shape_problem(const json& r) {
   for (const std::string& key : wall_time_fields()) {
     if (r.contains(key) && !is_number_or_null(r[key])) return "'" + key + "' is not a number";
   }
+  if (r.contains("search")) {
+    if (!r["search"].is_object()) return "'search' is not an object";
+    for (const auto& [key, value] : r["search"].items()) {
+      if (!value.is_number()) return "'search." + key + "' is not a number";
+    }
+  }
   if (r.contains("parameters") && !r["parameters"].is_object()) {
     return "'parameters' is not an object";
   }
@@ -214,6 +220,11 @@ json trial_record(const Trial& trial, const TrialResult& result) {
   json params = json::object();
   for (const ParameterValue& p : trial.parameters) params[p.key_path] = yaml_value(p.value);
   j["parameters"] = params;
+  if (!trial.overrides.empty()) {
+    json search = json::object();
+    for (const auto& [key, value] : trial.overrides) search[key] = value;
+    j["search"] = search;
+  }
   j["outcome"] = to_string(result.outcome);
   j["message"] = result.message;
   j["flags"] = result.flags;

@@ -434,6 +434,33 @@ SuiteSpec finish_suite(Reader& reader, const YAML::Node& merged, const fs::path&
   return suite;
 }
 
+// The override replaces a number (or what a distribution drew there): a key the scenario does
+// not write would be an unknown key to its layer's reader, so it is refused here, by name.
+void apply_override(Resolution& r, const ParameterOverride& o, const std::string& scenario) {
+  std::vector<std::string> parts;
+  std::istringstream path(o.key_path);
+  for (std::string part; std::getline(path, part, '.');) parts.push_back(part);
+  YAML::Node node = r.tree;
+  for (const std::string& part : parts) {
+    if (!node.IsMap() || !node[part]) {
+      throw core::InputError("scenario '" + scenario + "' has no key '" + o.key_path +
+                             "' to set (the key must be written in the suite, its includes or " +
+                             "its terrain)");
+    }
+    node.reset(node[part]);
+  }
+  double number = 0.0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, number)) {
+    throw core::InputError("scenario '" + scenario + "': '" + o.key_path +
+                           "' is not a number, so a search cannot set it");
+  }
+  node = format_double(o.value);
+  const auto same_key = [&](const ParameterValue& p) { return p.key_path == o.key_path; };
+  r.parameters.erase(std::remove_if(r.parameters.begin(), r.parameters.end(), same_key),
+                     r.parameters.end());
+  r.parameters.push_back(ParameterValue{o.key_path, "search", YAML::Node(format_double(o.value))});
+}
+
 SuiteSpec read_from_document(core::ConfigDocument& document, const SuiteReadOptions& options,
                              const fs::path& file, const fs::path& base) {
   Reader reader;
@@ -497,6 +524,7 @@ Trial make_trial(const SuiteSpec& suite, const TrialRef& ref) {
   t.seed = core::trial_seed(suite.seed, scenario.name, ref.index);
   const YAML::Node document = YAML::Load(scenario.document_yaml);  // this thread's own tree
   Resolution r = resolve_parameters(document, t.grid_point, t.seed);
+  for (const ParameterOverride& o : ref.overrides) apply_override(r, o, scenario.name);
   YAML::Node doc(YAML::NodeType::Map);
   YAML::Node meta(YAML::NodeType::Map);
   meta["suite"] = suite.name;
@@ -510,6 +538,7 @@ Trial make_trial(const SuiteSpec& suite, const TrialRef& ref) {
   t.resolved_yaml = emit_yaml(doc);
   t.scenario_hash = hash_hex(t.resolved_yaml);
   t.parameters = std::move(r.parameters);
+  for (const ParameterOverride& o : ref.overrides) t.overrides.emplace_back(o.key_path, o.value);
   t.key_locations = scenario.key_locations;
   struct Owned {
     SuccessCriteria success;

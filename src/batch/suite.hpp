@@ -94,18 +94,29 @@ SuiteSpec read_suite_string(const std::string& text, const std::string& name,
                             const std::filesystem::path& base_directory,
                             const SuiteReadOptions& options = {});
 
+/// A value a search (`crawlbench frontier`) sets for one trial, over whatever the scenario
+/// writes or draws at that key.
+struct ParameterOverride {
+  std::string key_path;  ///< a number of the trial document, e.g. "terrain.height_m"
+  double value = 0.0;
+};
+
 /// A trial before resolution (cheap: the scheduler resolves it on the worker).
 struct TrialRef {
   size_t scenario = 0;
   uint64_t index = 0;
   std::string id;
+  /// Applied after the scenario's draws, in order; each is a parameter of the record (kind
+  /// "search"). Empty for the trials of a suite.
+  std::vector<ParameterOverride> overrides = {};
 };
 
 /// "scenario#index".
 std::string trial_id(const std::string& scenario, uint64_t index);
 
 /// Resolves one trial. Throws core::ConfigError when its drawn values break a rule of the
-/// batch-owned blocks (success, metrics, start).
+/// batch-owned blocks (success, metrics, start), core::InputError when an override names a key
+/// the trial document has no number at.
 Trial make_trial(const SuiteSpec& suite, const TrialRef& ref);
 
 /// Hex of core::hash_string.

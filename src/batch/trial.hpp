@@ -59,6 +59,8 @@ struct Trial {
   YAML::Node resolved;                     ///< the same document as a tree
   std::string scenario_hash;               ///< hex FNV-1a of resolved_yaml: identifies what was run
   std::vector<ParameterValue> parameters;  ///< every randomised or swept value, by key path
+  /// What a search set over the scenario (TrialRef::overrides); the record's "search" object.
+  std::vector<std::pair<std::string, double>> overrides;
   std::shared_ptr<const KeyLocations> key_locations;  ///< of its scenario; may be null
   // Batch-owned blocks, already read strictly from `resolved`:
   SuccessCriteria success;

@@ -316,9 +316,27 @@ std::shared_ptr<const robot::RobotModel> ResultsFolder::robot_model(const std::s
 RecordedTrial ResultsFolder::load(const std::string& trial_id, bool require_trajectory) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const batch::SuiteSpec& spec = suite();
-  batch::TrialSelection selection;
-  selection.trial_id = trial_id;
-  const std::vector<batch::TrialRef> refs = batch::expand_trials(spec, selection);
+  std::vector<batch::TrialRef> refs;
+  const json* searched = record(trial_id);
+  if (searched && searched->contains("search")) {
+    // A trial of `crawlbench frontier`: its index and the values the search set are in its
+    // record, not in the suite.
+    batch::TrialRef ref;
+    ref.id = trial_id;
+    ref.index = searched->value("trial_index", uint64_t{0});
+    const std::string scenario = searched->value("scenario", "");
+    for (size_t s = 0; s < spec.scenarios.size(); ++s) {
+      if (spec.scenarios[s].name == scenario) ref.scenario = s;
+    }
+    for (const auto& [key, value] : (*searched)["search"].items()) {
+      ref.overrides.push_back({key, value.get<double>()});
+    }
+    refs.push_back(ref);
+  } else {
+    batch::TrialSelection selection;
+    selection.trial_id = trial_id;
+    refs = batch::expand_trials(spec, selection);
+  }
   if (refs.size() != 1) {
     throw core::InputError("no trial '" + trial_id + "' in " + (dir_ / "suite.yaml").string() +
                            " (ids are SCENARIO#INDEX)");

@@ -22,6 +22,7 @@
 #include "core/text.hpp"
 #include "core/version.hpp"
 #include "study/progress.hpp"
+#include "study/run_folder.hpp"
 
 namespace crawlbench::study {
 
@@ -136,20 +137,6 @@ std::string expanded_suite_file(const SuiteSpec& suite) {
   return out.str();
 }
 
-Progress::Style progress_style(ProgressMode mode) {
-  switch (mode) {
-    case ProgressMode::kBar:
-      return Progress::Style::kBar;
-    case ProgressMode::kLines:
-      return Progress::Style::kLines;
-    case ProgressMode::kQuiet:
-      return Progress::Style::kQuiet;
-    case ProgressMode::kAuto:
-      break;
-  }
-  return isatty(STDERR_FILENO) ? Progress::Style::kBar : Progress::Style::kLines;
-}
-
 // Streams: a suite of 10^9 trials lists in constant memory (and `| head` stops it early).
 uint64_t print_list(const SuiteSpec& suite, const TrialSelection& selection, std::ostream& out) {
   out << count_trials(suite, selection) << " trials of suite '" << suite.name << "' (seed "
@@ -204,6 +191,113 @@ std::string write_summaries(const fs::path& dir) {
   return summary_markdown(summary);
 }
 
+Progress::Style progress_style(ProgressMode mode) {
+  switch (mode) {
+    case ProgressMode::kBar:
+      return Progress::Style::kBar;
+    case ProgressMode::kLines:
+      return Progress::Style::kLines;
+    case ProgressMode::kQuiet:
+      return Progress::Style::kQuiet;
+    case ProgressMode::kAuto:
+      break;
+  }
+  return isatty(STDERR_FILENO) ? Progress::Style::kBar : Progress::Style::kLines;
+}
+
+SchedulerOptions scheduler_options(const SuiteSpec& suite, const RunOptions& options, int jobs,
+                                   const std::atomic<bool>* cancel) {
+  SchedulerOptions scheduler;
+  scheduler.jobs = jobs;
+  scheduler.isolate = options.isolate;
+  scheduler.wall_time_limit_s = options.wall_time_limit_s.value_or(suite.wall_time_limit_s);
+  scheduler.record_trajectories = options.record != RecordMode::kNone;
+  scheduler.cancel = cancel;
+  return scheduler;
+}
+
+RunFolder open_run_folder(const fs::path& dir, const SuiteSpec& suite,
+                          const std::vector<InputFile>& inputs, const RunOptions& options, int jobs,
+                          const std::string& purpose, const json& identity, std::ostream& err) {
+  RunFolder folder;
+  folder.dir = dir;
+  const fs::path records_file = dir / "trials.jsonl";
+  // Locked before anything is read or written in it: a second run into the folder (or a resume
+  // while the first still runs) is refused instead of interleaving records.
+  fs::create_directories(dir);
+  folder.lock = std::make_unique<core::FolderLock>(dir, purpose);
+  std::error_code ec;
+  const bool has_results = fs::exists(records_file, ec) || fs::exists(dir / "run.json", ec);
+  if (has_results && !options.resume) {
+    throw core::InputError(dir.string() + " already holds results; add --resume to continue " +
+                           "that run, or choose another -o folder");
+  }
+  if (!has_results) {
+    write_text(dir / "suite.yaml", expanded_suite_file(suite));
+    write_text(dir / "run.json", run_context(suite, inputs, options, jobs)
+                                         .dump(2, ' ', false, json::error_handler_t::replace) +
+                                     "\n");
+    if (options.record != RecordMode::kNone) fs::create_directories(dir / "trajectories");
+    return folder;
+  }
+  const json previous = read_run_context(dir);
+  const core::BuildInfo& info = core::build_info();
+  if (previous.value("suite_hash", "") != suite.hash) {
+    throw core::InputError("cannot resume in " + dir.string() + ": it holds a run of another " +
+                           "suite (or the suite changed since): hash " +
+                           previous.value("suite_hash", "?") + ", this suite " + suite.hash);
+  }
+  if (previous.value("version", "") != info.version ||
+      previous.value("revision", "") != info.git_revision) {
+    throw core::InputError("cannot resume in " + dir.string() + ": it was run by crawlbench " +
+                           previous.value("version", "?") + " (" + previous.value("revision", "?") +
+                           "), this is " + info.version + " (" + info.git_revision + ")");
+  }
+  const std::vector<std::string> changed = input_differences(inputs_from_json(previous), inputs);
+  if (!changed.empty()) {
+    throw core::InputError("cannot resume in " + dir.string() + ": the files the suite reads " +
+                           "changed since that run (first: that run, second: now):\n  " +
+                           core::join(changed, "\n  "));
+  }
+  // What the command searched must be what it searches now.
+  for (const auto& [key, value] : identity.items()) {
+    if (previous.contains(key) && previous[key] != value) {
+      throw core::InputError("cannot resume in " + dir.string() + ": that run's " + key + " was " +
+                             previous[key].dump() + ", this one's is " + value.dump());
+    }
+  }
+  size_t dropped = 0;
+  std::string lines;
+  for (json& r : read_records(records_file, &dropped)) {
+    if (!folder.done_ids.insert(r.value("trial_id", "")).second) continue;
+    if (r.value("outcome", "") == "success") ++folder.done_successes;
+    lines += record_line(r);
+    folder.previous_records.push_back(std::move(r));
+  }
+  // Rewrite without a line cut short by the kill, so appending starts on a fresh line.
+  core::write_file_atomically(records_file, lines);
+  if (dropped) err << "resume: dropped " << dropped << " incomplete record(s)\n";
+  if (options.record != RecordMode::kNone) fs::create_directories(dir / "trajectories");
+  return folder;
+}
+
+TrialRecorder::TrialRecorder(const fs::path& dir, RecordMode mode, Progress& progress)
+    : dir_(dir), mode_(mode), progress_(progress), writer_(dir / "trials.jsonl") {}
+
+void TrialRecorder::operator()(FinishedTrial&& done) {
+  const bool success = done.record.value("outcome", "") == "success";
+  if ((mode_ == RecordMode::kAll || (mode_ == RecordMode::kFailures && !success)) &&
+      !done.trajectory.empty()) {
+    const std::string id = done.record.value("trial_id", "");
+    write_text(dir_ / "trajectories" / trajectory_file_name(id), trajectory_csv(done.trajectory));
+    const std::string debris = debris_track_csv(done.trajectory);
+    if (!debris.empty()) write_text(dir_ / "trajectories" / debris_track_file_name(id), debris);
+  }
+  writer_.append(done.record);
+  ++recorded_;
+  progress_.finished(success);
+}
+
 fs::path default_output_dir(const std::string& suite_name) {
   return fs::path("results") / (suite_name + "-" + core::utc_timestamp("%Y%m%dT%H%M%SZ"));
 }
@@ -227,98 +321,27 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
       options.output_dir.empty() ? default_output_dir(suite.name) : options.output_dir;
   report.output_dir = dir;
   const int jobs = options.jobs > 0 ? options.jobs : default_jobs();
-  const fs::path records_file = dir / "trials.jsonl";
-  std::set<std::string> done_ids;
-  size_t done_successes = 0;
-  // Locked before anything is read or written in it: a second run into the folder (or a resume
-  // while the first still runs) is refused instead of interleaving records.
-  fs::create_directories(dir);
-  const core::FolderLock folder_lock(dir, "crawlbench run");
-  std::error_code ec;
-  const bool has_results = fs::exists(records_file, ec) || fs::exists(dir / "run.json", ec);
-  if (has_results && !options.resume) {
-    throw core::InputError(dir.string() + " already holds results; add --resume to continue " +
-                           "that run, or choose another -o folder");
-  }
-  if (has_results) {
-    const json previous = read_run_context(dir);
-    const core::BuildInfo& info = core::build_info();
-    if (previous.value("suite_hash", "") != suite.hash) {
-      throw core::InputError("cannot resume in " + dir.string() + ": it holds a run of another " +
-                             "suite (or the suite changed since): hash " +
-                             previous.value("suite_hash", "?") + ", this suite " + suite.hash);
-    }
-    if (previous.value("version", "") != info.version ||
-        previous.value("revision", "") != info.git_revision) {
-      throw core::InputError("cannot resume in " + dir.string() + ": it was run by crawlbench " +
-                             previous.value("version", "?") + " (" +
-                             previous.value("revision", "?") + "), this is " + info.version + " (" +
-                             info.git_revision + ")");
-    }
-    const std::vector<std::string> changed = input_differences(inputs_from_json(previous), inputs);
-    if (!changed.empty()) {
-      throw core::InputError("cannot resume in " + dir.string() + ": the files the suite reads " +
-                             "changed since that run (first: that run, second: now):\n  " +
-                             core::join(changed, "\n  "));
-    }
-    size_t dropped = 0;
-    const std::vector<json> previous_records = read_records(records_file, &dropped);
-    std::string lines;
-    for (const json& r : previous_records) {
-      if (!done_ids.insert(r.value("trial_id", "")).second) continue;
-      if (r.value("outcome", "") == "success") ++done_successes;
-      lines += record_line(r);
-    }
-    // Rewrite without a line cut short by the kill, so appending starts on a fresh line.
-    core::write_file_atomically(records_file, lines);
-    if (dropped) err << "resume: dropped " << dropped << " incomplete record(s)\n";
-  } else {
-    write_text(dir / "suite.yaml", expanded_suite_file(suite));
-    write_text(dir / "run.json", run_context(suite, inputs, options, jobs)
-                                         .dump(2, ' ', false, json::error_handler_t::replace) +
-                                     "\n");
-  }
+  RunFolder folder =
+      open_run_folder(dir, suite, inputs, options, jobs, "crawlbench run", json::object(), err);
   std::vector<TrialRef> todo;
-  size_t skipped_successes = 0;
   for (TrialRef& r : refs) {
-    if (done_ids.count(r.id)) {
+    if (folder.done_ids.count(r.id)) {
       ++report.trials_skipped;
       continue;
     }
     todo.push_back(std::move(r));
   }
-  (void)skipped_successes;
   if (report.trials_skipped) {
     err << "resume: " << report.trials_skipped << " of " << report.trials_total
         << " trials already recorded, running " << todo.size() << "\n";
   }
-  const bool record_any = options.record != RecordMode::kNone;
-  if (record_any) fs::create_directories(dir / "trajectories");
-
-  RecordWriter writer(records_file);
   Progress progress(err, progress_style(options.progress), report.trials_total,
-                    report.trials_skipped, done_successes);
-  SchedulerOptions scheduler;
-  scheduler.jobs = jobs;
-  scheduler.isolate = options.isolate;
-  scheduler.wall_time_limit_s = options.wall_time_limit_s.value_or(suite.wall_time_limit_s);
-  scheduler.record_trajectories = record_any;
-  scheduler.cancel = cancel;
+                    report.trials_skipped, folder.done_successes);
+  const SchedulerOptions scheduler = scheduler_options(suite, options, jobs, cancel);
+  TrialRecorder recorder(dir, options.record, progress);
   const FinishedCallback on_finished = [&](FinishedTrial&& done) {
-    const bool success = done.record.value("outcome", "") == "success";
-    if (options.record == RecordMode::kAll ||
-        (options.record == RecordMode::kFailures && !success)) {
-      if (!done.trajectory.empty()) {
-        const std::string id = done.record.value("trial_id", "");
-        write_text(dir / "trajectories" / trajectory_file_name(id),
-                   trajectory_csv(done.trajectory));
-        const std::string debris = debris_track_csv(done.trajectory);
-        if (!debris.empty()) write_text(dir / "trajectories" / debris_track_file_name(id), debris);
-      }
-    }
-    writer.append(done.record);
+    recorder(std::move(done));
     ++report.trials_run;
-    progress.finished(success);
   };
   try {
     if (options.executor) {

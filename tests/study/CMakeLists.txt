@@ -10,3 +10,8 @@ crawlbench_test(run_test LABEL integration
 add_executable(synthetic_crawlbench synthetic_crawlbench.cpp)
 target_link_libraries(synthetic_crawlbench PRIVATE crawlbench_batch_testing
                       crawlbench::app_commands crawlbench_options)
+
+# `crawlbench frontier` with the synthetic runner: a known curve, -j, resume, refusals.
+crawlbench_test(frontier_test LABEL integration
+  SOURCES frontier_test.cpp
+  DEPS crawlbench_batch_testing crawlbench::study crawlbench::app_commands)
