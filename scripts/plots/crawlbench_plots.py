@@ -10,6 +10,10 @@ Writes PNG files into OUT_DIR and OUT_DIR/index.json, the list of what was drawn
 - tilt.png: distributions of the trials' max |pitch|, max |roll| and max tilt per scenario;
 - param_<key>.png: success rate (with intervals) and max tilt against each swept or randomised
   parameter (the param.* columns of trials.csv);
+- frontier.png when the folder holds a `crawlbench frontier` search (frontier.json): the fitted
+  success curve with its band, the trials tried and the crossing with its interval; with a
+  second parameter, the crossing of every slice with its interval (the contour and its band)
+  over the trials tried, coloured by outcome;
 - trajectory_<scenario>__<index>.png for each trial given with --trials (or every recorded
   trajectory without --trials): z, pitch, roll and the four flipper angles over time, the
   background coloured by controller mode, like Figs. 7-11 of Kanazawa et al. 2025.
@@ -248,6 +252,79 @@ def plot_parameter(rows, column, out_dir, confidence, summary):
             "title": "Success rate and max tilt against %s" % key}
 
 
+def plot_frontier(results, rows, out_dir):
+    path = os.path.join(results, "frontier.json")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        frontier = json.load(f)
+    key = frontier["parameter"]["key"]
+    target = frontier["target"]
+    lines = frontier.get("lines") or []
+    if not lines:
+        return None
+    column = "param." + key
+    across = frontier.get("across")
+    fig, ax = plt.subplots(figsize=(7.5, 4.2), dpi=DPI)
+    if not across:
+        line = lines[0]
+        curve = line["curve"]
+        xs = [c["x"] for c in curve]
+        ax.fill_between(xs, [c["lower"] for c in curve], [c["upper"] for c in curve],
+                        color="#4a78c2", alpha=0.2, label="%g %% band" %
+                        (100 * frontier["confidence"]))
+        ax.plot(xs, [c["mean"] for c in curve], color="#4a78c2", label="fitted P(success)")
+        estimate = line["estimate"]
+        ax.axvspan(estimate["lower"], estimate["upper"], color="#f0a030", alpha=0.3)
+        ax.axvline(estimate["median"], color="#f08000",
+                   label="P = %g at %.4g [%.4g, %.4g]" % (target, estimate["median"],
+                                                          estimate["lower"], estimate["upper"]))
+        ax.axhline(target, color="#888888", linestyle=":", linewidth=1)
+        # Each trial at its value, success at the top, failures at the bottom.
+        for outcome in sorted({r.get("outcome") for r in rows}):
+            values = [number(r.get(column)) for r in rows if r.get("outcome") == outcome]
+            values = [v for v in values if v is not None]
+            if not values:
+                continue
+            y = 1.03 if outcome == "success" else -0.03
+            ax.scatter(values, [y] * len(values), marker="|", s=80, alpha=0.5,
+                       color=OUTCOME_COLOURS.get(outcome, "#555555"),
+                       label="%s (%d)" % (outcome, len(values)))
+        ax.set_ylim(-0.08, 1.08)
+        ax.set_xlabel(key)
+        ax.set_ylabel("P(success)")
+        ax.set_title("%s: %d trials" % (frontier["scenario"], line["trials"]))
+    else:
+        across_column = "param." + across["key"]
+        for outcome in sorted({r.get("outcome") for r in rows}):
+            points = [(number(r.get(across_column)), number(r.get(column))) for r in rows
+                      if r.get("outcome") == outcome]
+            points = [(a, b) for a, b in points if a is not None and b is not None]
+            if points:
+                ax.scatter([a for a, _ in points], [b for _, b in points], s=9, alpha=0.45,
+                           color=OUTCOME_COLOURS.get(outcome, "#555555"),
+                           label="%s (%d)" % (outcome, len(points)))
+        values = [l["across_value"] for l in lines]
+        medians = [l["estimate"]["median"] for l in lines]
+        ax.fill_between(values, [l["estimate"]["lower"] for l in lines],
+                        [l["estimate"]["upper"] for l in lines], color="#f0a030", alpha=0.35,
+                        label="%g %% band" % (100 * frontier["confidence"]))
+        ax.plot(values, medians, "o-", color="#f08000",
+                label="P(success) = %g" % target)
+        ax.set_xlabel(across["key"])
+        ax.set_ylabel(key)
+        ax.set_title("%s: where P(success) = %g, %d trials" %
+                     (frontier["scenario"], target, sum(l["trials"] for l in lines)))
+    ax.legend(fontsize=7, loc="best")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "frontier.png"))
+    plt.close(fig)
+    return {"file": "frontier.png", "kind": "frontier",
+            "title": "Frontier: where %s's success probability crosses %g" %
+                     (frontier["scenario"], target)}
+
+
 def mode_spans(times, modes):
     """[(start, end, mode)] of constant mode."""
     spans = []
@@ -330,7 +407,8 @@ def main():
             order.append(r.get("scenario"))
 
     plots = []
-    for made in (plot_success_rate(summary, rows, args.out), plot_tilt(rows, order, args.out)):
+    for made in (plot_success_rate(summary, rows, args.out), plot_tilt(rows, order, args.out),
+                 plot_frontier(args.results, rows, args.out)):
         if made:
             plots.append(made)
     columns = list(rows[0].keys()) if rows else []

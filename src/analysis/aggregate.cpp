@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "analysis/success_curve.hpp"
 #include "batch/compute.hpp"
 #include "core/frames.hpp"
 #include "core/robot_part.hpp"
@@ -19,6 +20,7 @@ using batch::StatisticsConfig;
 using batch::trial_compute;
 using batch::TrialCompute;
 using core::Bin;
+using core::bin_by_quantile;
 using core::bin_categorical;
 using core::bin_numeric;
 using core::demonstrated_reliability;
@@ -190,8 +192,75 @@ json group_stats(const std::vector<const json*>& group, const StatisticsConfig& 
   return g;
 }
 
-/// Bins of every parameter found in the group's records.
-json parameter_bins(const std::vector<const json*>& group, const StatisticsConfig& stats) {
+constexpr size_t kMinTrialsPerQuantileBin = 5;
+constexpr size_t kMinTrialsForFit = 10;
+
+/// A logistic success curve fitted to the trials' outcomes against one numeric parameter
+/// (success_curve.hpp with P = 1/2, so its crossing is the 50 % point), both trends tried and
+/// the one with the larger evidence kept. Values are snapped to the posterior's lattice (1/256
+/// of their range) and counted there, so a fit of a million trials costs what 257 values do.
+/// Null below kMinTrialsForFit non-error trials or three distinct values.
+json success_fit(const std::vector<const json*>& with, const std::string& key, double confidence) {
+  std::vector<std::pair<double, bool>> observed;
+  std::set<double> distinct;
+  for (const json* r : with) {
+    const std::string outcome = r->value("outcome", "");
+    if (outcome == "error") continue;
+    const double x = (*r)["parameters"][key].get<double>();
+    observed.emplace_back(x, outcome == "success");
+    distinct.insert(x);
+  }
+  if (observed.size() < kMinTrialsForFit || distinct.size() < 3) return nullptr;
+  ThresholdSearchConfig config;
+  config.lower = *distinct.begin();
+  config.upper = *distinct.rbegin();
+  config.target = 0.5;
+  config.confidence = confidence;
+  const int steps = LogisticThresholdPosterior::kStepsPerWidth;
+  const double step = (config.upper - config.lower) / steps;
+  std::vector<std::pair<size_t, size_t>> counts(static_cast<size_t>(steps) + 1);  // ok, all
+  for (const auto& [x, success] : observed) {
+    const auto node = static_cast<size_t>(
+        std::clamp<long>(std::lround((x - config.lower) / step), 0, static_cast<long>(steps)));
+    counts[node].first += success;
+    ++counts[node].second;
+  }
+  std::optional<LogisticThresholdPosterior> best;
+  for (const Trend trend : {Trend::kFalling, Trend::kRising}) {
+    config.trend = trend;
+    LogisticThresholdPosterior posterior(config);
+    for (size_t k = 0; k < counts.size(); ++k) {
+      posterior.add(config.lower + static_cast<double>(k) * step, counts[k].first,
+                    counts[k].second);
+    }
+    if (!best || posterior.log_evidence() > best->log_evidence()) best = std::move(posterior);
+  }
+  const ThresholdEstimate half = best->estimate();
+  json curve = json::array();
+  for (int i = 0; i <= 10; ++i) {
+    const double x = config.lower + (config.upper - config.lower) * i / 10.0;
+    const auto point = best->success_probability(x, confidence);
+    curve.push_back(
+        {{"x", x}, {"mean", point.mean}, {"lower", point.lower}, {"upper", point.upper}});
+  }
+  return {{"model", "logistic"},
+          {"trend", best->config().trend == Trend::kFalling ? "falling" : "rising"},
+          {"trials", observed.size()},
+          {"p50",
+           {{"median", half.median},
+            {"lower", half.lower},
+            {"upper", half.upper},
+            {"below_range", half.below_range},
+            {"above_range", half.above_range}}},
+          {"curve", curve}};
+}
+
+/// Bins of every parameter found in the group's records: one per value of a grid, int or
+/// choice (values that repeat, or at most kMinTrialsPerQuantileBin of them), quantile bins of
+/// at least kMinTrialsPerQuantileBin trials for continuous draws (all values distinct), equal-
+/// width ones for many repeated values. With `fit`, numeric parameters get a fitted curve.
+json parameter_bins(const std::vector<const json*>& group, const StatisticsConfig& stats,
+                    bool fit) {
   std::set<std::string> keys;
   for (const json* r : group) {
     if (!r->contains("parameters")) continue;
@@ -210,10 +279,17 @@ json parameter_bins(const std::vector<const json*>& group, const StatisticsConfi
       if (!p[key].is_number()) numeric = false;
     }
     std::vector<Bin> bins;
+    json fitted = nullptr;
     if (numeric) {
       std::vector<double> values;
       for (const json* r : with) values.push_back((*r)["parameters"][key].get<double>());
-      bins = bin_numeric(values, static_cast<size_t>(stats.bins));
+      const size_t distinct = std::set<double>(values.begin(), values.end()).size();
+      if (distinct == values.size() && distinct > kMinTrialsPerQuantileBin) {
+        bins = bin_by_quantile(values, static_cast<size_t>(stats.bins), kMinTrialsPerQuantileBin);
+      } else {
+        bins = bin_numeric(values, static_cast<size_t>(stats.bins));
+      }
+      if (fit) fitted = success_fit(with, key, stats.confidence);
     } else {
       std::vector<std::string> values;
       for (const json* r : with) {
@@ -223,6 +299,7 @@ json parameter_bins(const std::vector<const json*>& group, const StatisticsConfi
       bins = bin_categorical(values);
     }
     json p = {{"parameter", key}, {"bins", json::array()}};
+    if (!fitted.is_null()) p["fit"] = fitted;
     for (const Bin& b : bins) {
       std::vector<const json*> members;
       for (size_t i : b.members) members.push_back(with[i]);
@@ -276,14 +353,15 @@ json summarize(const std::vector<json>& records, const std::vector<std::string>&
                            {"reliability_confidence", stats.reliability_confidence},
                            {"bins", stats.bins}};
   json overall = group_stats(all, stats);
-  overall["parameters"] = parameter_bins(all, stats);
+  // Pooled over scenarios a parameter's curve mixes terrains and controllers: no fit there.
+  overall["parameters"] = parameter_bins(all, stats, false);
   summary["overall"] = overall;
   summary["scenarios"] = json::array();
   for (const std::string& name : order) {
     if (!by_scenario.count(name)) continue;
     json g = group_stats(by_scenario[name], stats);
     g["scenario"] = name;
-    g["parameters"] = parameter_bins(by_scenario[name], stats);
+    g["parameters"] = parameter_bins(by_scenario[name], stats, true);
     summary["scenarios"].push_back(g);
   }
   return summary;
@@ -341,6 +419,25 @@ std::string summary_markdown(const json& summary) {
         out << "| " << b["label"].get<std::string>() << " | " << b["trials"].get<size_t>() << " | "
             << rate_cell(b) << " | " << fixed(b["collision_rate"], 2) << " | "
             << fixed(b["p95_max_abs_pitch_rad"], 1, deg) << " |\n";
+      }
+      if (p.contains("fit")) {
+        const json& f = p["fit"];
+        const json& half = f["p50"];
+        const auto value = [](const json& v) {
+          std::ostringstream text;
+          text << std::setprecision(4) << v.get<double>();
+          return text.str();
+        };
+        out << "\nFitted logistic over " << f["trials"].get<size_t>() << " trials: success "
+            << (f["trend"] == "falling" ? "falls" : "rises") << " as it grows; 50 % at "
+            << value(half["median"]) << " [" << value(half["lower"]) << ", " << value(half["upper"])
+            << "]"
+            << (half["below_range"].get<bool>() || half["above_range"].get<bool>()
+                    ? " (outside the values drawn)"
+                    : "")
+            << "; P(success) " << fixed(f["curve"].front()["mean"], 2) << " at "
+            << value(f["curve"].front()["x"]) << ", " << fixed(f["curve"].back()["mean"], 2)
+            << " at " << value(f["curve"].back()["x"]) << ".\n";
       }
     }
   }

@@ -119,6 +119,37 @@ std::vector<Bin> bin_numeric(std::span<const double> values, size_t bin_count,
   return bins;
 }
 
+std::vector<Bin> bin_by_quantile(std::span<const double> values, size_t bin_count,
+                                 size_t min_per_bin) {
+  std::vector<Bin> bins;
+  if (values.empty()) return bins;
+  std::vector<size_t> order(values.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return values[a] < values[b]; });
+  const size_t n = values.size();
+  const size_t count =
+      std::clamp<size_t>(n / std::max<size_t>(min_per_bin, 1), 1, std::max<size_t>(bin_count, 1));
+  size_t start = 0;
+  for (size_t b = 0; b < count; ++b) {
+    const size_t size = n / count + (b < n % count ? 1 : 0);
+    Bin bin;
+    bin.lower = values[order[start]];
+    const bool last = b + 1 == count;
+    bin.upper = last ? values[order[n - 1]] : values[order[start + size]];
+    std::ostringstream label;
+    label.precision(6);
+    label << '[' << *bin.lower << ", " << *bin.upper << (last ? ']' : ')');
+    bin.label = label.str();
+    bin.members.assign(order.begin() + static_cast<std::ptrdiff_t>(start),
+                       order.begin() + static_cast<std::ptrdiff_t>(start + size));
+    std::sort(bin.members.begin(), bin.members.end());
+    bins.push_back(std::move(bin));
+    start += size;
+  }
+  return bins;
+}
+
 std::vector<Bin> bin_categorical(std::span<const std::string> values) {
   std::vector<Bin> bins;
   std::map<std::string, size_t> index;

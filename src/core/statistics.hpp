@@ -59,6 +59,13 @@ struct Bin {
 std::vector<Bin> bin_numeric(std::span<const double> values, size_t bin_count = 5,
                              size_t max_distinct = 10);
 
+/// Bins continuous draws by quantile: the values sorted and cut into min(bin_count, n /
+/// min_per_bin) bins of equal count (the first ones one larger when n does not divide), each
+/// with at least min_per_bin members (one bin for fewer values). Edges are member values: a bin
+/// holds [its smallest, the next bin's smallest), the last one closed.
+std::vector<Bin> bin_by_quantile(std::span<const double> values, size_t bin_count = 5,
+                                 size_t min_per_bin = 5);
+
 /// Bins categorical values: one bin per distinct value, in order of first appearance.
 std::vector<Bin> bin_categorical(std::span<const std::string> values);
 

@@ -278,12 +278,17 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
   for (const auto& s : scenario_order) plot_ids.push_back(representative[s]);
   const json plots = make_plots(results, options, plots_dir, plot_ids, stats, log);
   std::map<std::string, fs::path> trajectory_plots;  // trial id -> png
+  fs::path frontier_plot;
   std::ostringstream plot_html;
   for (const json& p : plots) {
     const fs::path file = plots_dir / p.value("file", "");
     if (!fs::exists(file)) continue;
     if (p.value("kind", "") == "trajectory") {
       trajectory_plots[p.value("trial_id", "")] = file;
+      continue;
+    }
+    if (p.value("kind", "") == "frontier") {
+      frontier_plot = file;
       continue;
     }
     plot_html << figure(read_bytes(file), p.value("title", ""));
@@ -324,6 +329,41 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
   h << "</table>\n";
   for (const std::string& w : stats.warnings) {
     h << "<p class=\"warn\">" << core::escape_xml(w) << "</p>\n";
+  }
+
+  // A `crawlbench frontier` search: its answer first (src/study/README.md).
+  const fs::path frontier_file = results.dir() / "frontier.json";
+  if (fs::exists(frontier_file)) {
+    const json frontier = batch::read_json_file(frontier_file);
+    const json& across = at(frontier, {"across"});
+    h << "<h2>Frontier</h2>\n<p>Where the success probability of scenario <b>"
+      << core::escape_xml(frontier.value("scenario", "")) << "</b> crosses "
+      << fmt(at(frontier, {"target"}), 2) << " as <code>"
+      << core::escape_xml(text_of(at(frontier, {"parameter", "key"}))) << "</code> grows ("
+      << frontier.value("trend", "") << "), with its "
+      << static_cast<int>(std::lround(100 * frontier.value("confidence", 0.95)))
+      << " % credible interval"
+      << (frontier.value("complete", true) ? "" : "; the search was interrupted") << ".</p>\n";
+    h << "<table><tr>";
+    if (across.is_object()) {
+      h << "<th class=\"l\">" << core::escape_xml(text_of(at(across, {"key"}))) << "</th>";
+    }
+    h << "<th>crossing</th><th>interval</th><th>width</th><th>trials</th><th>errors</th>"
+         "<th class=\"l\">note</th></tr>\n";
+    for (const json& line : frontier.value("lines", json::array())) {
+      const json& e = at(line, {"estimate"});
+      h << "<tr>";
+      if (across.is_object())
+        h << "<td class=\"l\">" << fmt(at(line, {"across_value"}), 4) << "</td>";
+      h << "<td>" << fmt(at(e, {"median"}), 4) << "</td><td>[" << fmt(at(e, {"lower"}), 4) << ", "
+        << fmt(at(e, {"upper"}), 4) << "]</td><td>" << fmt(at(e, {"width"}), 4) << "</td><td>"
+        << text_of(at(line, {"trials"})) << "</td><td>" << text_of(at(line, {"errors"}))
+        << "</td><td class=\"l\">"
+        << (e.value("below_range", false) ? "may lie below the range " : "")
+        << (e.value("above_range", false) ? "may lie above the range" : "") << "</td></tr>\n";
+    }
+    h << "</table>\n";
+    if (!frontier_plot.empty()) h << figure(read_bytes(frontier_plot), "The search");
   }
 
   // Summary tables.
@@ -405,6 +445,34 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
       }
       h << "</table>\n";
     }
+  }
+
+  // Fitted success curves, per scenario (analysis/aggregate.cpp).
+  std::ostringstream fits;
+  for (const json& g :
+       at(summary, {"scenarios"}).is_array() ? summary["scenarios"] : json::array()) {
+    for (const json& p : g.value("parameters", json::array())) {
+      if (!p.contains("fit")) continue;
+      const json& f = p["fit"];
+      if (!f.contains("curve") || !f["curve"].is_array() || f["curve"].empty()) continue;
+      fits << "<tr><td class=\"l\">" << core::escape_xml(g.value("scenario", ""))
+           << "</td><td class=\"l\">" << core::escape_xml(p.value("parameter", "")) << "</td><td>"
+           << text_of(f["trials"]) << "</td><td class=\"l\">" << f.value("trend", "") << "</td><td>"
+           << fmt(at(f, {"p50", "median"}), 4) << " [" << fmt(at(f, {"p50", "lower"}), 4) << ", "
+           << fmt(at(f, {"p50", "upper"}), 4) << "]</td><td>" << fmt(f["curve"].front()["mean"], 2)
+           << " at " << fmt(f["curve"].front()["x"], 4) << "</td><td>"
+           << fmt(f["curve"].back()["mean"], 2) << " at " << fmt(f["curve"].back()["x"], 4)
+           << "</td></tr>\n";
+    }
+  }
+  if (!fits.str().empty()) {
+    h << "<h3>Fitted success curves (per scenario)</h3>\n<p>A logistic curve in each numeric "
+         "parameter, with the 50 % point and its credible interval; a parameter that does not "
+         "matter gives a flat curve with a wide interval.</p>\n<table><tr><th class=\"l\">"
+         "scenario</th><th class=\"l\">parameter</th><th>trials</th><th class=\"l\">success "
+         "as it grows</th><th>50 % at</th><th>P(success) at the smallest</th><th>at the largest"
+         "</th></tr>\n"
+      << fits.str() << "</table>\n";
   }
 
   h << "<h2>Plots</h2>\n";

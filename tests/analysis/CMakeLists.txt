@@ -5,3 +5,5 @@ crawlbench_test(gate_test LABEL integration
   SOURCES gate_test.cpp DEPS crawlbench_batch_testing crawlbench::study crawlbench::app_commands)
 # The threshold search on synthetic trials with a known success curve (issue 21's coverage).
 crawlbench_test(success_curve_test SOURCES success_curve_test.cpp DEPS crawlbench::analysis)
+# The summary's by-parameter bins and fitted success curves.
+crawlbench_test(aggregate_test SOURCES aggregate_test.cpp DEPS crawlbench::analysis)

@@ -113,6 +113,25 @@ TEST(Bins, ContinuousValuesGetEqualWidthBins) {
   EXPECT_EQ(total, x.size());
 }
 
+TEST(Bins, ContinuousDrawsGetQuantileBinsOfAtLeastFiveTrials) {
+  // 12 distinct draws, shuffled: 2 bins (12 / 5), of 6 each, edges at member values.
+  const std::vector<double> x = {0.9, 0.1, 0.5, 0.3, 1.1, 0.7, 0.2, 1.0, 0.4, 0.8, 0.6, 0.0};
+  const auto bins = bin_by_quantile(x, 5, 5);
+  ASSERT_EQ(bins.size(), 2u);
+  EXPECT_EQ(bins[0].label, "[0, 0.6)");
+  EXPECT_EQ(bins[1].label, "[0.6, 1.1]");
+  EXPECT_EQ(bins[0].members, (std::vector<size_t>{1, 2, 3, 6, 8, 11}));  // ascending indices
+  EXPECT_EQ(bins[1].members.size(), 6u);
+  // At most bin_count bins; sizes differ by at most one; fewer than 5 values give one bin.
+  std::vector<double> many;
+  for (int i = 0; i < 103; ++i) many.push_back(std::sin(i * 1.7));
+  const auto five = bin_by_quantile(many, 5, 5);
+  ASSERT_EQ(five.size(), 5u);
+  for (const auto& b : five) EXPECT_TRUE(b.members.size() == 20u || b.members.size() == 21u);
+  EXPECT_EQ(bin_by_quantile(std::vector<double>{3, 1, 2}, 5, 5).size(), 1u);
+  EXPECT_TRUE(bin_by_quantile(std::vector<double>{}, 5, 5).empty());
+}
+
 TEST(Bins, Categorical) {
   const std::vector<std::string> v = {"b", "a", "b"};
   const auto bins = bin_categorical(v);
