@@ -221,10 +221,26 @@ TEST_F(Frontier, TheCommandLineReadsTheRangesTheTrendAndTheBudget) {
   });
   const std::string suite = (dir_ / "suite.yaml").string();
   const std::string out = (dir_ / "cli").string();
-  std::vector<std::string> args = {"crawlbench", "frontier", suite, "--scenario", "step",
-                                   "--param", "terrain.height_m=0.1:0.4", "--param",
-                                   "command.v_mps=0.3:0.5", "--slices", "2", "--budget", "8",
-                                   "--target", "0.8", "--trend", "falling", "-q", "-o", out};
+  std::vector<std::string> args = {"crawlbench",
+                                   "frontier",
+                                   suite,
+                                   "--scenario",
+                                   "step",
+                                   "--param",
+                                   "terrain.height_m=0.1:0.4",
+                                   "--param",
+                                   "command.v_mps=0.3:0.5",
+                                   "--slices",
+                                   "2",
+                                   "--budget",
+                                   "8",
+                                   "--target",
+                                   "0.8",
+                                   "--trend",
+                                   "falling",
+                                   "-q",
+                                   "-o",
+                                   out};
   std::reverse(args.begin(), args.end());
   args.pop_back();  // CLI11 takes the arguments reversed, without the program name
   testing::internal::CaptureStdout();
@@ -236,8 +252,7 @@ TEST_F(Frontier, TheCommandLineReadsTheRangesTheTrendAndTheBudget) {
   EXPECT_EQ(frontier["across"]["range"], json::array({0.3, 0.5}));
   EXPECT_EQ(frontier["target"], 0.8);
   EXPECT_EQ(frontier["lines"].size(), 2u);
-  EXPECT_NE(printed.find("command.v_mps = 0.5: terrain.height_m = "), std::string::npos)
-      << printed;
+  EXPECT_NE(printed.find("command.v_mps = 0.5: terrain.height_m = "), std::string::npos) << printed;
 }
 
 }  // namespace
