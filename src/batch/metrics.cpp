@@ -282,6 +282,35 @@ void MetricsObserver::record(const StepSample& s, const core::RollPitchYaw& rpy)
   trajectory_.push_back(std::move(row));
 }
 
+namespace {
+
+// The slot of MetricsObserver::last_touch_s_ for a contact, and its name in recent_contacts.
+size_t touch_slot(const ContactSample& c) {
+  const bool flipper = c.flipper >= 0 && c.flipper < 4;
+  switch (c.part) {
+    case RobotPart::kMainBelt:
+      return 0;
+    case RobotPart::kHull:
+      return 1;
+    case RobotPart::kSensor:
+      return 2;
+    case RobotPart::kFlipperBelt:
+      return flipper ? 3 + static_cast<size_t>(c.flipper) : 0;
+    case RobotPart::kFlipperSide:
+      return flipper ? 7 + static_cast<size_t>(c.flipper) : 1;
+  }
+  return 1;
+}
+
+std::string touch_name(size_t slot) {
+  static const char* const kFixed[] = {"main_belt", "hull", "sensor"};
+  if (slot < 3) return kFixed[slot];
+  const std::string part = slot < 7 ? "flipper_belt." : "flipper_side.";
+  return part + core::kFlipperNames[(slot - 3) % 4];
+}
+
+}  // namespace
+
 void MetricsObserver::update_contacts(const StepSample& s, double dt) {
   // Direction of travel: the horizontal x axis of R, reversed when driving backwards.
   core::Vec3 heading = s.X_WR.linear().col(0);
@@ -296,6 +325,7 @@ void MetricsObserver::update_contacts(const StepSample& s, double dt) {
   std::array<bool, 4> side_active{};
   for (const ContactSample& c : s.contacts) {
     if (c.normal_impulse_Ns <= 0.0) continue;
+    last_touch_s_[touch_slot(c)] = s.time_s;
     if (c.part == RobotPart::kFlipperSide && c.flipper >= 0 && c.flipper < 4) {
       side_active[static_cast<size_t>(c.flipper)] = true;
     }
@@ -404,6 +434,13 @@ std::optional<Outcome> MetricsObserver::observe(const StepSample& s) {
   last_joint_ = s.joint_angle_rad;
   update_contacts(s, dt);
   update_stability(s);
+  m_.end.time_s = s.time_s;
+  m_.end.p_WR = p;
+  m_.end.roll_rad = rpy.roll;
+  m_.end.pitch_rad = rpy.pitch;
+  m_.end.mode = s.mode;
+  m_.end.joint_angle_rad = s.joint_angle_rad;
+  m_.end.joint_target_rad = s.joint_target_rad;
   m_.distance_made_good_m = start_distance_m_ - distance;
   last_distance_m_ = distance;
 
@@ -459,6 +496,11 @@ TrialMetrics MetricsObserver::metrics() const {
   m.p95_abs_roll_rad = percentile(abs_roll_, 95.0).value_or(0.0);
   m.rms_pitch_rad = rms(abs_pitch_).value_or(0.0);
   m.rms_roll_rad = rms(abs_roll_).value_or(0.0);
+  for (size_t slot = 0; slot < last_touch_s_.size(); ++slot) {
+    if (last_touch_s_[slot] >= m.end.time_s - kEndContactWindow_s) {
+      m.end.recent_contacts.push_back(touch_name(slot));
+    }
+  }
   return m;
 }
 

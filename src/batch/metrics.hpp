@@ -120,6 +120,23 @@ struct TrajectoryRow {
 inline constexpr double kDebrisMoveThreshold_m = 1e-3;
 inline constexpr double kDebrisMoveThreshold_rad = 0.01;
 
+/// How long before the end a part's contact still counts as "in contact at the end": the
+/// contacts of one step flicker, those of the last second say what the robot rests on.
+inline constexpr double kEndContactWindow_s = 1.0;
+
+/// The robot when its trial ended (the step that decided the outcome, or the last one): what a
+/// failure's signature is made of (analysis/failures.hpp).
+struct EndState {
+  double time_s = 0.0;
+  core::Vec3 p_WR{0, 0, 0};                ///< robot origin in W (m)
+  double roll_rad = 0.0, pitch_rad = 0.0;  ///< R in W (Rz·Ry·Rx); pitch < 0 is nose up
+  std::string mode;
+  std::array<double, 4> joint_angle_rad{}, joint_target_rad{};  ///< LF, LB, RF, RB
+  /// The parts that touched something within kEndContactWindow_s of the end, in a fixed order:
+  /// "main_belt", "hull", "sensor", then "flipper_belt.LF" ... and "flipper_side.LF" ...
+  std::vector<std::string> recent_contacts;
+};
+
 /// Every metric of one trial. Optional values are absent (JSON null) when undefined, e.g. the
 /// time to goal of a trial that did not reach it, or the stability margin with no support.
 struct TrialMetrics {
@@ -166,6 +183,7 @@ struct TrialMetrics {
   /// controllers whose reads the runner cannot see.
   int64_t map_missing_reads = 0;
   std::optional<double> map_missing_read_share;
+  EndState end;
   size_t steps = 0;
 };
 
@@ -223,6 +241,10 @@ class MetricsObserver {
   std::vector<core::Pose> recorded_debris_W_;  // each loose piece's last recorded pose
   std::vector<TrajectoryRow> trajectory_;
   int64_t map_reads_total_ = 0;  // map reads over the trial, for map_missing_read_share
+  // When each part last touched something: main belt, hull, sensor, the 4 flipper belts, the
+  // 4 flipper side plates (EndState::recent_contacts).
+  std::array<double, 11> last_touch_s_ = {-1e300, -1e300, -1e300, -1e300, -1e300, -1e300,
+                                          -1e300, -1e300, -1e300, -1e300, -1e300};
 };
 
 /// The force-angle stability measure (Papadopoulos & Rey, ICRA 1996) of one configuration:

@@ -91,6 +91,21 @@ json metrics_json(const TrialMetrics& m) {
   j["map_missing_reads"] = m.map_missing_reads;
   j["map_missing_read_share"] =
       m.map_missing_read_share ? number(*m.map_missing_read_share) : json(nullptr);
+  json end_angles = json::object(), end_targets = json::object();
+  for (size_t i = 0; i < 4; ++i) {
+    end_angles[core::kFlipperNames[i]] = number(m.end.joint_angle_rad[i]);
+    end_targets[core::kFlipperNames[i]] = number(m.end.joint_target_rad[i]);
+  }
+  j["end"] = {{"time_s", number(m.end.time_s)},
+              {"x_m", number(m.end.p_WR.x())},
+              {"y_m", number(m.end.p_WR.y())},
+              {"z_m", number(m.end.p_WR.z())},
+              {"roll_rad", number(m.end.roll_rad)},
+              {"pitch_rad", number(m.end.pitch_rad)},
+              {"mode", m.end.mode},
+              {"flipper_angle_rad", end_angles},
+              {"flipper_target_rad", end_targets},
+              {"recent_contacts", m.end.recent_contacts}};
   j["steps"] = m.steps;
   return j;
 }
@@ -138,6 +153,27 @@ void flatten(const json& v, const std::string& prefix, std::map<std::string, jso
 // relies on: an object whose fields, where present, have the types trial_record() writes.
 // Fields may be absent (records of older versions lack newer metrics). Returns the problem, or
 // "" for a record of the right shape.
+// metrics.end (EndState): numbers, the mode, per-flipper numbers and a list of part names.
+std::string end_state_problem(const json& end) {
+  if (!end.is_object()) return "not an object";
+  for (const auto& [key, value] : end.items()) {
+    bool ok = false;
+    if (key == "mode") {
+      ok = value.is_string();
+    } else if (key == "recent_contacts") {
+      ok = value.is_array() &&
+           std::all_of(value.begin(), value.end(), [](const json& v) { return v.is_string(); });
+    } else if (value.is_object()) {
+      ok = std::all_of(value.begin(), value.end(),
+                       [](const json& v) { return v.is_number() || v.is_null(); });
+    } else {
+      ok = value.is_number() || value.is_null();
+    }
+    if (!ok) return "'" + key + "' has the wrong type";
+  }
+  return "";
+}
+
 std::string record_shape_problem(const json& r) {
   if (!r.is_object()) return "a record must be a JSON object";
   const auto is_number_or_null = [](const json& v) { return v.is_number() || v.is_null(); };
@@ -195,6 +231,12 @@ std::string record_shape_problem(const json& r) {
     const json& metrics = r["metrics"];
     if (!metrics.is_object()) return "'metrics' is not an object";
     for (const auto& [key, value] : metrics.items()) {
+      if (key == "end") {
+        if (const std::string problem = end_state_problem(value); !problem.empty()) {
+          return "metric 'end': " + problem;
+        }
+        continue;
+      }
       // A number, null, or an object of them (per flipper, per mode).
       const bool ok =
           is_number_or_null(value) ||

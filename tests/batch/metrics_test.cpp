@@ -318,6 +318,34 @@ TEST(Metrics, SummaryCountsFlipperSideContactsAndRisesPerTrial) {
   EXPECT_EQ(rises["RB"].get<int>(), 0);
 }
 
+TEST(Metrics, TheEndStateHoldsThePoseTheFlippersAndWhatTouchedInTheLastSecond) {
+  // The hull touches until t = 1.5 s, the LB side plate until 2.6 s, the main belt throughout;
+  // the robot tips over backwards (pitch -> -1.5 rad) at about 3 s.
+  SuccessCriteria success = goal_at(100.0, 10.0);
+  const auto o = run(success, {}, 0.01, 10.0, [](double t) {
+    StepSample s = at(t, 1.0 + 0.01 * t, 0.0, -0.5 * t);
+    s.mode = "traversing";
+    s.joint_angle_rad = {0.1, 0.2, 0.3, 0.4};
+    s.joint_target_rad = {0.1, 1.2, 0.3, 1.4};
+    ContactSample belt{RobotPart::kMainBelt, -1, Vec3(1, 0, 0), Vec3(0, 0, 1), 1.0, true};
+    s.contacts.push_back(belt);
+    if (t < 1.5)
+      s.contacts.push_back({RobotPart::kHull, -1, Vec3(1, 0, 0), Vec3(0, 0, 1), 1.0, true});
+    if (t < 2.6) {
+      s.contacts.push_back({RobotPart::kFlipperSide, 1, Vec3(1, 0, 0), Vec3(0, 0, 1), 1.0, false});
+    }
+    return s;
+  });
+  ASSERT_EQ(o.outcome(), Outcome::kTippedOver);
+  const EndState& end = o.metrics().end;
+  EXPECT_NEAR(end.time_s, 2.8, 0.011);  // tilt 0.5 t passes 80 deg = 1.396 rad at 2.79 s
+  EXPECT_NEAR(end.p_WR.x(), 1.0 + 0.01 * end.time_s, 1e-9);
+  EXPECT_NEAR(end.pitch_rad, -0.5 * end.time_s, 1e-9);
+  EXPECT_EQ(end.mode, "traversing");
+  EXPECT_EQ(end.joint_target_rad[3], 1.4);
+  EXPECT_EQ(end.recent_contacts, (std::vector<std::string>{"main_belt", "flipper_side.LB"}));
+}
+
 TEST(Metrics, ModesTravelAndEnergyByHand) {
   // LF goes 0 -> 0.5 rad in 1 s and back in 1 s (travel 1.0 rad) with torque 2 N·m at
   // |0.5| rad/s: energy 2 * 0.5 * 2 s = 2 J. Mode traversing during [1, 2) s: 2 switches.
