@@ -2,5 +2,5 @@
 # SQLite history (the only layer that links SQLite).
 crawlbench_library(analysis
   SOURCES aggregate.cpp gate.cpp gate_run.cpp history.cpp junit.cpp significance.cpp
-          success_curve.cpp
+          failures.cpp success_curve.cpp
   DEPS crawlbench::batch nlohmann_json::nlohmann_json SQLite::SQLite3)

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "analysis/failures.hpp"
 #include "analysis/success_curve.hpp"
 #include "batch/compute.hpp"
 #include "core/frames.hpp"
@@ -355,6 +356,7 @@ json summarize(const std::vector<json>& records, const std::vector<std::string>&
   json overall = group_stats(all, stats);
   // Pooled over scenarios a parameter's curve mixes terrains and controllers: no fit there.
   overall["parameters"] = parameter_bins(all, stats, false);
+  overall["failure_clusters"] = failure_clusters_json(cluster_failures(all));
   summary["overall"] = overall;
   summary["scenarios"] = json::array();
   for (const std::string& name : order) {
@@ -362,6 +364,7 @@ json summarize(const std::vector<json>& records, const std::vector<std::string>&
     json g = group_stats(by_scenario[name], stats);
     g["scenario"] = name;
     g["parameters"] = parameter_bins(by_scenario[name], stats, true);
+    g["failure_clusters"] = failure_clusters_json(cluster_failures(by_scenario[name]));
     summary["scenarios"].push_back(g);
   }
   return summary;
@@ -405,6 +408,24 @@ std::string summary_markdown(const json& summary) {
     };
     for (const json& g : summary["scenarios"]) compute_row(g["scenario"].get<std::string>(), g);
     compute_row("**all**", summary["overall"]);
+  }
+  bool any_failures = false;
+  for (const json& g : summary["scenarios"]) {
+    if (!g.contains("failure_clusters")) continue;
+    for (const json& c : g["failure_clusters"]) {
+      if (!any_failures) {
+        out << "\n## Failures by mechanism\n\nFailed trials grouped by how they ended (tilt, "
+               "what touched, mode, flippers short of their targets; src/analysis/README.md, "
+               "\"Failure signatures\").\n\n| scenario | trials | share | mechanism | ended at "
+               "x (m) | look at |\n|---|---:|---:|---|---|---|\n";
+      }
+      any_failures = true;
+      const json& x = c["end_x_m"];
+      out << "| " << g["scenario"].get<std::string>() << " | " << c["trials"].get<size_t>() << " | "
+          << fixed(c["share"], 2) << " | " << c["description"].get<std::string>() << " | "
+          << fixed(x["min"], 2) << "–" << fixed(x["max"], 2) << " | "
+          << c["representative"].get<std::string>() << " |\n";
+    }
   }
   bool any_bins = false;
   for (const json& g : summary["scenarios"]) {

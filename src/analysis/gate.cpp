@@ -122,6 +122,20 @@ GateCheck success_regression(const GateRun& candidate, const GateScenario& c,
   check.passed = !(p < alpha);
   check.detail = counts + "; " + test + (check.passed ? " >= " : " < ") + p_text(alpha) +
                  (check.passed ? ": no significant regression" : ": significant regression");
+  // Which ways of failing grew (analysis/failures.hpp): what to look at first.
+  json grown = json::array();
+  std::string grown_text;
+  for (const auto& [mechanism, trials] : c.failure_mechanisms) {
+    const auto before = b.failure_mechanisms.find(mechanism);
+    const size_t baseline_trials = before == b.failure_mechanisms.end() ? 0 : before->second;
+    if (trials <= baseline_trials) continue;
+    grown.push_back(
+        {{"mechanism", mechanism}, {"trials", trials}, {"baseline_trials", baseline_trials}});
+    grown_text += (grown_text.empty() ? "" : "; ") + mechanism + " " +
+                  std::to_string(baseline_trials) + " -> " + std::to_string(trials);
+  }
+  check.numbers["grown_failure_mechanisms"] = grown;
+  if (!check.passed && !grown_text.empty()) check.detail += "; failures that grew: " + grown_text;
   return check;
 }
 

@@ -63,6 +63,12 @@ GateScenario scenario_from_summary(const json& s, const std::string& where) {
       g.real_time_factor_norm = optional_number(c.value("real_time_factor_norm", json()));
       g.compute_sim_time_s = c.value("sim_time_s", 0.0);
     }
+    if (s.contains("failure_clusters") && s["failure_clusters"].is_array()) {
+      for (const json& cluster : s["failure_clusters"]) {
+        g.failure_mechanisms[cluster.at("mechanism").get<std::string>()] +=
+            cluster.at("trials").get<size_t>();
+      }
+    }
   } catch (const json::exception& e) {
     throw core::InputError(where + ": a scenario lacks a field the gate needs: " + e.what());
   }
@@ -71,6 +77,10 @@ GateScenario scenario_from_summary(const json& s, const std::string& where) {
 }
 
 json scenario_json(const GateScenario& g) {
+  json mechanisms = json::array();
+  for (const auto& [mechanism, trials] : g.failure_mechanisms) {
+    mechanisms.push_back({{"mechanism", mechanism}, {"trials", trials}});
+  }
   return {{"scenario", g.name},
           {"trials", g.trials},
           {"successes", g.successes},
@@ -89,7 +99,8 @@ json scenario_json(const GateScenario& g) {
            {{"tick_cpu_us", {{"p99_max", number_or_null(g.tick_cpu_p99_max_us)}}},
             {"tick_cpu_norm_us", {{"p50", number_or_null(g.tick_cpu_p50_norm_us)}}},
             {"real_time_factor_norm", number_or_null(g.real_time_factor_norm)},
-            {"sim_time_s", g.compute_sim_time_s}}}};
+            {"sim_time_s", g.compute_sim_time_s}}},
+          {"failure_clusters", mechanisms}};
 }
 
 GateTrial trial_from_json(const json& r, const std::string& where) {

@@ -4,6 +4,7 @@
 /// (`crawlbench gate --update-baseline`). Reference: src/analysis/README.md, "The gate".
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -44,6 +45,8 @@ struct GateScenario {
   std::optional<double> real_time_factor_norm;
   double compute_sim_time_s = 0.0;
   std::vector<GateTrial> trial_list;  ///< empty when read from a summary.json
+  /// Failed trials per failure mechanism (summary.json's failure_clusters; failures.hpp).
+  std::map<std::string, size_t> failure_mechanisms;
   double success_rate() const { return trials ? double(successes) / double(trials) : 0.0; }
 };
 

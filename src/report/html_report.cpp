@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "analysis/failures.hpp"
 #include "batch/records.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
@@ -270,6 +271,16 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
     }
   }
   stats.failures = static_cast<int>(failures.size());
+  // Failures grouped by mechanism; each group's representative is listed (with pictures) first.
+  const std::vector<analysis::FailureCluster> clusters = analysis::cluster_failures(failures);
+  {
+    std::vector<const json*> ordered;
+    for (const analysis::FailureCluster& c : clusters) ordered.push_back(c.representative);
+    for (const json* f : failures) {
+      if (std::find(ordered.begin(), ordered.end(), f) == ordered.end()) ordered.push_back(f);
+    }
+    failures = ordered;
+  }
   const size_t listed =
       std::min(failures.size(), static_cast<size_t>(std::max(0, options.max_failures)));
   stats.failures_listed = static_cast<int>(listed);
@@ -502,6 +513,27 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
   h << "<h2>Failures (" << failures.size() << " of " << results.records().size()
     << " trials)</h2>\n";
   if (failures.empty()) h << "<p class=\"ok\">Every trial succeeded.</p>\n";
+  if (!clusters.empty()) {
+    h << "<h3>By mechanism</h3>\n<p>Failed trials with the same signature: how they ended, which "
+         "way the robot tilted, what touched in the last second, the controller's mode and the "
+         "flippers more than 15° short of their targets. One of each group is shown first below."
+         "</p>\n<table><tr><th class=\"l\">mechanism</th><th>trials</th><th>share</th>"
+         "<th class=\"l\">scenarios</th><th class=\"l\">look at</th></tr>\n";
+    for (const analysis::FailureCluster& c : clusters) {
+      std::set<std::string> scenarios;
+      for (const json* m : c.members) scenarios.insert(m->value("scenario", ""));
+      const std::string id = c.representative->value("trial_id", "");
+      h << "<tr><td class=\"l\">" << core::escape_xml(c.description()) << "</td><td>"
+        << c.members.size() << "</td><td>"
+        << fmt(json(static_cast<double>(c.members.size()) / failures.size()), 2)
+        << "</td><td class=\"l\">"
+        << core::escape_xml(
+               core::join(std::vector<std::string>(scenarios.begin(), scenarios.end()), ", "))
+        << "</td><td class=\"l\"><a href=\"#failure-" << core::escape_xml(id) << "\">"
+        << core::escape_xml(id) << "</a></td></tr>\n";
+    }
+    h << "</table>\n";
+  }
   for (size_t i = 0; i < failures.size(); ++i) {
     const json& r = *failures[i];
     const std::string id = r.value("trial_id", "");
@@ -510,8 +542,12 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
         << options.max_failures << "); trials.csv lists them all.</p>\n";
       break;
     }
-    h << "<div class=\"failure\"><h3>" << core::escape_xml(id) << ": <span class=\"bad\">"
+    h << "<div class=\"failure\" id=\"failure-" << core::escape_xml(id) << "\"><h3>"
+      << core::escape_xml(id) << ": <span class=\"bad\">"
       << core::escape_xml(r.value("outcome", "")) << "</span></h3>\n";
+    if (const auto signature = analysis::failure_signature(r)) {
+      h << "<p><b>Mechanism:</b> " << core::escape_xml(signature->description()) << "</p>\n";
+    }
     if (!r.value("message", "").empty())
       h << "<p>" << core::escape_xml(r.value("message", "")) << "</p>\n";
     h << metrics_table(r);

@@ -7,3 +7,5 @@ crawlbench_test(gate_test LABEL integration
 crawlbench_test(success_curve_test SOURCES success_curve_test.cpp DEPS crawlbench::analysis)
 # The summary's by-parameter bins and fitted success curves.
 crawlbench_test(aggregate_test SOURCES aggregate_test.cpp DEPS crawlbench::analysis)
+# Failure signatures and their groups.
+crawlbench_test(failures_test SOURCES failures_test.cpp DEPS crawlbench::analysis)

@@ -187,6 +187,36 @@ TEST(Gate, PairedRegressionIsSignificant) {
   EXPECT_TRUE(contains(c.detail, "significant regression")) << c.detail;
 }
 
+TEST(Gate, ARegressionNamesTheWaysOfFailingThatGrew) {
+  // Baseline: 2 of 10 tip over backwards. Candidate: the same 2, and 6 more roll onto their
+  // right side: the rollover mechanism grew from 0 to 6, the backwards one did not.
+  const auto end = [](double roll, double pitch) {
+    return json{{"roll_rad", roll},
+                {"pitch_rad", pitch},
+                {"mode", "traversing"},
+                {"recent_contacts", json::array({"main_belt"})}};
+  };
+  std::vector<json> base = trials("step", 10, 8), cand = trials("step", 10, 2);
+  for (size_t i = 8; i < 10; ++i) {
+    base[i]["metrics"]["end"] = end(0.0, -1.4);
+    cand[i]["metrics"]["end"] = end(0.0, -1.4);
+  }
+  for (size_t i = 2; i < 8; ++i) cand[i]["metrics"]["end"] = end(1.4, 0.1);
+  const GateRun baseline = run_of({base}, "base");
+  const GateRun candidate = run_of({cand}, "cand");
+  const GateReport report = evaluate_gate(GateConfig{}, candidate, &baseline);
+  const GateCheck& c = check(report, "step", "regression.success");
+  EXPECT_FALSE(c.passed);
+  EXPECT_TRUE(contains(c.detail,
+                       "failures that grew: tipped over onto its right, in traversing mode 0 -> 6"))
+      << c.detail;
+  EXPECT_FALSE(contains(c.detail, "backwards")) << c.detail;
+  ASSERT_EQ(c.numbers["grown_failure_mechanisms"].size(), 1u);
+  EXPECT_EQ(c.numbers["grown_failure_mechanisms"][0]["trials"], 6);
+  // A baseline file keeps the mechanisms, so the gate names them against it as well.
+  EXPECT_EQ(baseline_json(baseline)["scenarios"][0]["failure_clusters"][0]["trials"], 2);
+}
+
 TEST(Gate, PairsCountOnlyDiscordantTrials) {
   // Baseline: trials 0-6 succeed; candidate: 3-9 succeed. b = 3 (0, 1, 2), c = 3 (7, 8, 9):
   // the rates are equal, p = P(X >= 3 | Bin(6, 1/2)) = 42/64.
