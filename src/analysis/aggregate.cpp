@@ -195,6 +195,8 @@ json group_stats(const std::vector<const json*>& group, const StatisticsConfig& 
 
 constexpr size_t kMinTrialsPerQuantileBin = 5;
 constexpr size_t kMinTrialsForFit = 10;
+// With fewer successes or failures than this the curve would be the prior's, not the data's.
+constexpr size_t kMinOfEachOutcomeForFit = 2;
 
 /// A logistic success curve fitted to the trials' outcomes against one numeric parameter
 /// (success_curve.hpp with P = 1/2, so its crossing is the 50 % point), both trends tried and
@@ -211,7 +213,13 @@ json success_fit(const std::vector<const json*>& with, const std::string& key, d
     observed.emplace_back(x, outcome == "success");
     distinct.insert(x);
   }
-  if (observed.size() < kMinTrialsForFit || distinct.size() < 3) return nullptr;
+  const size_t successes = static_cast<size_t>(
+      std::count_if(observed.begin(), observed.end(), [](const auto& o) { return o.second; }));
+  if (observed.size() < kMinTrialsForFit || distinct.size() < 3 ||
+      successes < kMinOfEachOutcomeForFit ||
+      observed.size() - successes < kMinOfEachOutcomeForFit) {
+    return nullptr;
+  }
   ThresholdSearchConfig config;
   config.lower = *distinct.begin();
   config.upper = *distinct.rbegin();
@@ -227,6 +235,7 @@ json success_fit(const std::vector<const json*>& with, const std::string& key, d
     ++counts[node].second;
   }
   std::optional<LogisticThresholdPosterior> best;
+  double other_log_evidence = 0.0;
   for (const Trend trend : {Trend::kFalling, Trend::kRising}) {
     config.trend = trend;
     LogisticThresholdPosterior posterior(config);
@@ -234,8 +243,17 @@ json success_fit(const std::vector<const json*>& with, const std::string& key, d
       posterior.add(config.lower + static_cast<double>(k) * step, counts[k].first,
                     counts[k].second);
     }
-    if (!best || posterior.log_evidence() > best->log_evidence()) best = std::move(posterior);
+    if (!best) {
+      best = std::move(posterior);
+    } else if (posterior.log_evidence() > best->log_evidence()) {
+      other_log_evidence = best->log_evidence();
+      best = std::move(posterior);
+    } else {
+      other_log_evidence = posterior.log_evidence();
+    }
   }
+  // How much better the trend kept explains the outcomes than the opposite one.
+  const double bayes_factor = std::exp(std::min(best->log_evidence() - other_log_evidence, 700.0));
   const ThresholdEstimate half = best->estimate();
   json curve = json::array();
   for (int i = 0; i <= 10; ++i) {
@@ -247,6 +265,7 @@ json success_fit(const std::vector<const json*>& with, const std::string& key, d
   return {{"model", "logistic"},
           {"trend", best->config().trend == Trend::kFalling ? "falling" : "rising"},
           {"trials", observed.size()},
+          {"bayes_factor", bayes_factor},
           {"p50",
            {{"median", half.median},
             {"lower", half.lower},
@@ -456,6 +475,7 @@ std::string summary_markdown(const json& summary) {
             << (half["below_range"].get<bool>() || half["above_range"].get<bool>()
                     ? " (outside the values drawn)"
                     : "")
+            << "; Bayes factor " << value(f["bayes_factor"]) << " over the opposite trend"
             << "; P(success) " << fixed(f["curve"].front()["mean"], 2) << " at "
             << value(f["curve"].front()["x"]) << ", " << fixed(f["curve"].back()["mean"], 2)
             << " at " << value(f["curve"].back()["x"]) << ".\n";

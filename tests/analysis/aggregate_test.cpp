@@ -51,6 +51,7 @@ TEST(Summary, ContinuousDrawsGetQuantileBinsAndAFittedCurve) {
   const json& fit = (*height)["fit"];
   EXPECT_EQ(fit["trend"], "falling");
   EXPECT_EQ(fit["trials"], 80);
+  EXPECT_GT(fit["bayes_factor"].get<double>(), 1e6);  // the falling trend, by far
   EXPECT_NEAR(fit["p50"]["median"].get<double>(), 0.3, 0.03);
   EXPECT_LT(fit["p50"]["lower"].get<double>(), 0.3);
   EXPECT_GT(fit["p50"]["upper"].get<double>(), 0.3);
@@ -74,6 +75,15 @@ TEST(Summary, ContinuousDrawsGetQuantileBinsAndAFittedCurve) {
   EXPECT_FALSE(parameter(summary["overall"], "terrain.height_m")->contains("fit"));
   EXPECT_NE(summary_markdown(summary).find("Fitted logistic over 80 trials: success falls"),
             std::string::npos);
+}
+
+TEST(Summary, NoCurveIsFittedWithoutBothOutcomes) {
+  // 10 successes say nothing about where success would fall: a curve would be the prior's.
+  std::vector<json> all_succeed = records();
+  for (json& r : all_succeed) r["outcome"] = "success";
+  const json summary = summarize(all_succeed, {"s"}, batch::StatisticsConfig{});
+  EXPECT_FALSE(parameter(summary["scenarios"][0], "terrain.height_m")->contains("fit"));
+  EXPECT_EQ(summary_markdown(summary).find("Fitted logistic"), std::string::npos);
 }
 
 TEST(Summary, FewTrialsGetOneBinAndNoFit) {
