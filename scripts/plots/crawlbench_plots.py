@@ -101,7 +101,10 @@ def plot_success_rate(summary, rows, out_dir):
     fig, ax = plt.subplots(figsize=(max(5.0, 0.9 * len(names) + 2.5), 3.6), dpi=DPI)
     x = np.arange(len(names))
     ax.bar(x, rates, color="#4a78c2", width=0.6, label="success rate")
-    ax.errorbar(x, rates, yerr=[np.subtract(rates, lower), np.subtract(upper, rates)], fmt="none",
+    # Clipped at 0: summaries of older versions could put an interval's end a rounding error
+    # inside the rate.
+    yerr = [np.maximum(0.0, np.subtract(rates, lower)), np.maximum(0.0, np.subtract(upper, rates))]
+    ax.errorbar(x, rates, yerr=yerr, fmt="none",
                 ecolor="black", capsize=5, label="Wilson %.0f %% interval" % (100 * confidence))
     for xi, s in zip(x, scenarios):
         ax.text(xi, 1.03, "%d/%d" % (s.get("successes", 0), s.get("trials", 0)), ha="center",

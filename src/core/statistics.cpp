@@ -36,7 +36,9 @@ Interval wilson_interval(size_t successes, size_t trials, double confidence) {
   const double denominator = 1.0 + z2 / n;
   const double centre = (p + z2 / (2.0 * n)) / denominator;
   const double half = z / denominator * std::sqrt(p * (1.0 - p) / n + z2 / (4.0 * n * n));
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // The interval holds p; rounding can put 10/10's upper end at 1 - 1e-16 (then a plot's error
+  // bar is negative), so the ends are clamped to it.
+  return {std::clamp(centre - half, 0.0, p), std::clamp(centre + half, p, 1.0)};
 }
 
 double incomplete_beta(double a, double b, double x) {

@@ -90,6 +90,20 @@ TEST(Rms, ByHand) {
   EXPECT_FALSE(rms(std::vector<double>{}).has_value());
 }
 
+TEST(Wilson, TheIntervalHoldsTheRateExactlyAtZeroAndAtAll) {
+  // 10 of 10 gave an upper end of 1 - 1e-16 by rounding, below the rate itself.
+  for (size_t n : {1, 3, 10, 20, 37, 100, 1000}) {
+    EXPECT_EQ(wilson_interval(n, n, 0.95).upper, 1.0) << n;
+    EXPECT_EQ(wilson_interval(0, n, 0.95).lower, 0.0) << n;
+    for (size_t k = 0; k <= n; k += std::max<size_t>(1, n / 7)) {
+      const Interval i = wilson_interval(k, n, 0.95);
+      const double p = static_cast<double>(k) / static_cast<double>(n);
+      EXPECT_LE(i.lower, p) << k << "/" << n;
+      EXPECT_GE(i.upper, p) << k << "/" << n;
+    }
+  }
+}
+
 TEST(Bins, DistinctValuesGetOneBinEach) {
   const std::vector<double> h = {0.3, 0.2, 0.3, 0.4, 0.2};
   const auto bins = bin_numeric(h);
