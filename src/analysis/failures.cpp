@@ -51,6 +51,39 @@ std::string resting_on(const json& end) {
   return "nothing";
 }
 
+// The parts whose contacts resting_on() names: the chassis (hull, sensor), else the side plates,
+// else the belts.
+bool in_resting_group(const std::string& resting, const std::string& part) {
+  if (resting == "chassis") return part == "hull" || part == "sensor";
+  if (resting == "flipper side plates") return part.rfind("flipper_side", 0) == 0;
+  return part == "main_belt" || part.rfind("flipper_belt", 0) == 0;
+}
+
+// What of the terrain the parts resting_on() names touched, the most particular feature first: a
+// loose piece, a rubble piece, an edge, else faces only.
+std::string terrain_under(const json& end, const std::string& resting) {
+  if (resting == "?" || resting == "nothing") return resting;
+  if (!end.is_object() || !end.contains("recent_terrain") || !end["recent_terrain"].is_object()) {
+    return "?";
+  }
+  std::array<bool, 4> touched{};  // core::TerrainFeature's order
+  for (const auto& [part, features] : end["recent_terrain"].items()) {
+    if (!in_resting_group(resting, part) || !features.is_array()) continue;
+    for (const json& f : features) {
+      for (size_t k = 0; k < touched.size(); ++k) {
+        touched[k] = touched[k] ||
+                     (f.is_string() && f.get<std::string>() ==
+                                           core::to_string(static_cast<core::TerrainFeature>(k)));
+      }
+    }
+  }
+  if (touched[static_cast<size_t>(core::TerrainFeature::kLoosePiece)]) return "loose piece";
+  if (touched[static_cast<size_t>(core::TerrainFeature::kPiece)]) return "rubble piece";
+  if (touched[static_cast<size_t>(core::TerrainFeature::kEdge)]) return "edge";
+  if (touched[static_cast<size_t>(core::TerrainFeature::kFace)]) return "faces";
+  return "?";
+}
+
 std::string flippers_short(const json& end) {
   if (!end.is_object() || !end.contains("flipper_angle_rad") ||
       !end.contains("flipper_target_rad")) {
@@ -88,6 +121,14 @@ std::string error_kind(const std::string& message) {
   return kind.empty() ? "error" : kind;
 }
 
+std::string phrase_terrain(const std::string& value) {
+  if (value == "loose piece") return "on a loose piece";
+  if (value == "rubble piece") return "on a rubble piece";
+  if (value == "edge") return "at an edge";
+  if (value == "faces") return "away from edges and pieces";
+  return value;
+}
+
 std::string outcome_words(const std::string& outcome) {
   if (outcome == "tipped_over") return "tipped over";
   if (outcome == "stuck") return "stuck";
@@ -108,10 +149,15 @@ std::string FailureSignature::description() const {
       text += (outcome == "tipped_over" ? " " : ", tilted ") + tilt;
     }
   }
-  if (!mode.empty()) text += ", in " + mode + " mode";
+  // A controller without modes (the baselines) reports "none": nothing to say.
+  if (!mode.empty() && mode != "none") text += ", in " + mode + " mode";
   if (resting_on == "chassis") text += ", the chassis touching";
   if (resting_on == "flipper side plates") text += ", flipper side plates touching";
   if (resting_on == "nothing") text += ", nothing touching";
+  if (!terrain.empty() && terrain != "?" && terrain != "nothing") {
+    const bool after_part = resting_on == "chassis" || resting_on == "flipper side plates";
+    text += (after_part ? " " : ", ") + phrase_terrain(terrain);
+  }
   if (flippers_short != "none" && flippers_short != "?") {
     text += flippers_short == "all" ? ", all flippers" : ", " + flippers_short + " flipper(s)";
     text += " short of their targets";
@@ -120,11 +166,8 @@ std::string FailureSignature::description() const {
 }
 
 json FailureSignature::to_json() const {
-  json j = {{"outcome", outcome},
-            {"tilt", tilt},
-            {"resting_on", resting_on},
-            {"mode", mode},
-            {"flippers_short", flippers_short}};
+  json j = {{"outcome", outcome}, {"tilt", tilt}, {"resting_on", resting_on},
+            {"terrain", terrain}, {"mode", mode}, {"flippers_short", flippers_short}};
   if (outcome == "error") j["error_kind"] = error_kind;
   return j;
 }
@@ -147,6 +190,7 @@ std::optional<FailureSignature> failure_signature(const json& record) {
   const json& e = end ? *end : kNone;
   s.tilt = tilt_of(e);
   s.resting_on = resting_on(e);
+  s.terrain = terrain_under(e, s.resting_on);
   s.mode = e.is_object() && e.contains("mode") && e["mode"].is_string()
                ? e["mode"].get<std::string>()
                : "";
@@ -161,6 +205,11 @@ std::string phrase_resting_on(const std::string& value) {
   if (value == "flipper side plates") return "flipper side plates touching";
   if (value == "nothing") return "nothing touching";
   return value == "belts only" ? "only belts touching" : value;
+}
+
+std::string phrase_touching_terrain(const std::string& value) {
+  return "touching " + (value == "faces" ? std::string("only faces, away from edges and pieces")
+                                         : (value == "edge" ? "an edge" : "a " + value));
 }
 
 std::string phrase_flippers_short(const std::string& value) {
@@ -187,6 +236,7 @@ std::optional<std::pair<std::string, size_t>> majority(const std::map<std::strin
 std::string FailureCluster::mechanism() const {
   FailureSignature primary = signature;
   primary.resting_on = "?";
+  primary.terrain = "?";
   primary.flippers_short = "none";
   return primary.description();
 }
@@ -202,6 +252,7 @@ std::string FailureCluster::description() const {
     }
   };
   detail(resting_on, phrase_resting_on);
+  detail(terrain, phrase_touching_terrain);
   detail(flippers_short, phrase_flippers_short);
   return text;
 }
@@ -213,12 +264,14 @@ std::vector<FailureCluster> cluster_failures(const std::vector<const json*>& rec
     if (!s) continue;
     FailureSignature primary = *s;
     primary.resting_on.clear();
+    primary.terrain.clear();
     primary.flippers_short.clear();
     FailureCluster& c = by_signature[primary];
     c.signature = primary;
     c.members.push_back(r);
     if (s->outcome != "error") {
       ++c.resting_on[s->resting_on];
+      ++c.terrain[s->terrain];
       ++c.flippers_short[s->flippers_short];
     }
   }
@@ -232,6 +285,7 @@ std::vector<FailureCluster> cluster_failures(const std::vector<const json*>& rec
       return best.first;
     };
     cluster.signature.resting_on = most(cluster.resting_on);
+    cluster.signature.terrain = most(cluster.terrain);
     cluster.signature.flippers_short = most(cluster.flippers_short);
     std::vector<std::pair<double, size_t>> xs;
     for (size_t i = 0; i < cluster.members.size(); ++i) {
@@ -278,7 +332,10 @@ json failure_clusters_json(const std::vector<FailureCluster>& clusters) {
          {"trial_ids", ids},
          {"representative", c.representative->value("trial_id", "")},
          {"end_x_m",
-          {{"min", x_min ? json(*x_min) : json()}, {"max", x_max ? json(*x_max) : json()}}}});
+          {{"min", x_min ? json(*x_min) : json()}, {"max", x_max ? json(*x_max) : json()}}},
+         {"resting_on", c.resting_on},
+         {"terrain", c.terrain},
+         {"flippers_short", c.flippers_short}});
   }
   return out;
 }

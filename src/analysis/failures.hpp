@@ -1,9 +1,9 @@
 #pragma once
 /// Failures grouped by mechanism: each failed trial's signature from its record (how it ended,
-/// which way it tilted, what it rested on, the controller's mode, the flippers that could not
-/// reach their targets), and the groups of trials with the same signature, described in words.
-/// The summary lists them per scenario (aggregate.hpp); src/analysis/README.md, "Failure
-/// signatures".
+/// which way it tilted, what it rested on and on which terrain feature, the controller's mode, the
+/// flippers that could not reach their targets), and the groups of trials with the same signature,
+/// described in words. The summary lists them per scenario (aggregate.hpp); src/analysis/README.md,
+/// "Failure signatures".
 
 #include <map>
 #include <nlohmann/json.hpp>
@@ -22,6 +22,10 @@ struct FailureSignature {
   /// What touched something in the last second: "chassis" (hull or sensor), "flipper side
   /// plates", "belts only", "nothing" (in the air), "?".
   std::string resting_on;
+  /// What of the terrain those parts touched, the most particular first: "loose piece",
+  /// "rubble piece", "edge" (a step's edge, a nosing), "faces" (none of those); "nothing" or
+  /// "?" with resting_on.
+  std::string terrain;
   std::string mode;  ///< the controller's mode at the end ("" when it has none)
   /// The flippers more than kLagDeg short of their targets at the end: "none", "front", "rear",
   /// "left", "right", "all", or their names ("LF+RB").
@@ -54,6 +58,7 @@ struct FailureCluster {
   /// The member whose end x is the median of the group's (ties: the first): one to look at.
   const nlohmann::json* representative = nullptr;
   std::map<std::string, size_t> resting_on;      ///< members per value
+  std::map<std::string, size_t> terrain;         ///< members per value
   std::map<std::string, size_t> flippers_short;  ///< members per value
   /// "tipped over backwards, in traversing mode; the chassis touching in 20 of 24; all
   /// flippers short of their targets in 24 of 24".
@@ -71,8 +76,8 @@ inline constexpr double kDetailShare = 0.6;
 std::vector<FailureCluster> cluster_failures(const std::vector<const nlohmann::json*>& records);
 
 /// The clusters as summary.json writes them: [{mechanism, description, signature, trials, share,
-/// trial_ids, representative, end_x_m: {min, max}, resting_on: {value: trials},
-/// flippers_short: {value: trials}}]; share is of the failures.
+/// trial_ids, representative, end_x_m: {min, max}, resting_on: {value: trials}, terrain: {value:
+/// trials}, flippers_short: {value: trials}}]; share is of the failures.
 nlohmann::json failure_clusters_json(const std::vector<FailureCluster>& clusters);
 
 }  // namespace crawlbench::analysis

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/statistics.hpp"
@@ -311,6 +312,12 @@ std::string touch_name(size_t slot) {
 
 }  // namespace
 
+std::array<std::array<double, 4>, 11> MetricsObserver::never_touched() {
+  std::array<std::array<double, 4>, 11> times{};
+  for (auto& part : times) part.fill(-std::numeric_limits<double>::infinity());
+  return times;
+}
+
 void MetricsObserver::update_contacts(const StepSample& s, double dt) {
   // Direction of travel: the horizontal x axis of R, reversed when driving backwards.
   core::Vec3 heading = s.X_WR.linear().col(0);
@@ -325,7 +332,7 @@ void MetricsObserver::update_contacts(const StepSample& s, double dt) {
   std::array<bool, 4> side_active{};
   for (const ContactSample& c : s.contacts) {
     if (c.normal_impulse_Ns <= 0.0) continue;
-    last_touch_s_[touch_slot(c)] = s.time_s;
+    last_touch_s_[touch_slot(c)][static_cast<size_t>(c.feature)] = s.time_s;
     if (c.part == RobotPart::kFlipperSide && c.flipper >= 0 && c.flipper < 4) {
       side_active[static_cast<size_t>(c.flipper)] = true;
     }
@@ -497,9 +504,15 @@ TrialMetrics MetricsObserver::metrics() const {
   m.rms_pitch_rad = rms(abs_pitch_).value_or(0.0);
   m.rms_roll_rad = rms(abs_roll_).value_or(0.0);
   for (size_t slot = 0; slot < last_touch_s_.size(); ++slot) {
-    if (last_touch_s_[slot] >= m.end.time_s - kEndContactWindow_s) {
-      m.end.recent_contacts.push_back(touch_name(slot));
+    std::vector<std::string> features;
+    for (size_t f = 0; f < last_touch_s_[slot].size(); ++f) {
+      if (last_touch_s_[slot][f] >= m.end.time_s - kEndContactWindow_s) {
+        features.push_back(core::to_string(static_cast<core::TerrainFeature>(f)));
+      }
     }
+    if (features.empty()) continue;
+    m.end.recent_contacts.push_back(touch_name(slot));
+    m.end.recent_terrain[touch_name(slot)] = std::move(features);
   }
   return m;
 }

@@ -28,6 +28,7 @@ struct ContactSample {
   core::Vec3 n_W{0, 0, 1};  ///< unit contact normal in W, pointing from the terrain into the robot
   double normal_impulse_Ns = 0.0;  ///< normal impulse applied in this step (N·s), >= 0
   bool on_root_link = false;       ///< on the robot's root link (the crawler's chassis)
+  core::TerrainFeature feature = core::TerrainFeature::kFace;  ///< what of the terrain it touches
 };
 
 /// The state of the robot after one physics step; filled in by the simulator's trial loop.
@@ -135,6 +136,9 @@ struct EndState {
   /// The parts that touched something within kEndContactWindow_s of the end, in a fixed order:
   /// "main_belt", "hull", "sensor", then "flipper_belt.LF" ... and "flipper_side.LF" ...
   std::vector<std::string> recent_contacts;
+  /// What of the terrain each of those parts touched in that time: part name -> the features
+  /// ("face", "edge", "piece", "loose_piece", in that order).
+  std::map<std::string, std::vector<std::string>> recent_terrain;
 };
 
 /// Every metric of one trial. Optional values are absent (JSON null) when undefined, e.g. the
@@ -241,10 +245,11 @@ class MetricsObserver {
   std::vector<core::Pose> recorded_debris_W_;  // each loose piece's last recorded pose
   std::vector<TrajectoryRow> trajectory_;
   int64_t map_reads_total_ = 0;  // map reads over the trial, for map_missing_read_share
-  // When each part last touched something: main belt, hull, sensor, the 4 flipper belts, the
-  // 4 flipper side plates (EndState::recent_contacts).
-  std::array<double, 11> last_touch_s_ = {-1e300, -1e300, -1e300, -1e300, -1e300, -1e300,
-                                          -1e300, -1e300, -1e300, -1e300, -1e300};
+  // When each part last touched each terrain feature (core::TerrainFeature): main belt, hull,
+  // sensor, the 4 flipper belts, the 4 flipper side plates (EndState::recent_contacts and
+  // recent_terrain). -inf: never.
+  std::array<std::array<double, 4>, 11> last_touch_s_ = never_touched();
+  static std::array<std::array<double, 4>, 11> never_touched();
 };
 
 /// The force-angle stability measure (Papadopoulos & Rey, ICRA 1996) of one configuration:

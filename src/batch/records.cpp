@@ -105,7 +105,8 @@ json metrics_json(const TrialMetrics& m) {
               {"mode", m.end.mode},
               {"flipper_angle_rad", end_angles},
               {"flipper_target_rad", end_targets},
-              {"recent_contacts", m.end.recent_contacts}};
+              {"recent_contacts", m.end.recent_contacts},
+              {"recent_terrain", m.end.recent_terrain}};
   j["steps"] = m.steps;
   return j;
 }
@@ -153,16 +154,22 @@ void flatten(const json& v, const std::string& prefix, std::map<std::string, jso
 // relies on: an object whose fields, where present, have the types trial_record() writes.
 // Fields may be absent (records of older versions lack newer metrics). Returns the problem, or
 // "" for a record of the right shape.
-// metrics.end (EndState): numbers, the mode, per-flipper numbers and a list of part names.
+// metrics.end (EndState): numbers, the mode, per-flipper numbers, a list of part names and the
+// terrain features per part.
 std::string end_state_problem(const json& end) {
   if (!end.is_object()) return "not an object";
+  const auto strings = [](const json& v) {
+    return v.is_array() &&
+           std::all_of(v.begin(), v.end(), [](const json& s) { return s.is_string(); });
+  };
   for (const auto& [key, value] : end.items()) {
     bool ok = false;
     if (key == "mode") {
       ok = value.is_string();
     } else if (key == "recent_contacts") {
-      ok = value.is_array() &&
-           std::all_of(value.begin(), value.end(), [](const json& v) { return v.is_string(); });
+      ok = strings(value);
+    } else if (key == "recent_terrain") {
+      ok = value.is_object() && std::all_of(value.begin(), value.end(), strings);
     } else if (value.is_object()) {
       ok = std::all_of(value.begin(), value.end(),
                        [](const json& v) { return v.is_number() || v.is_null(); });

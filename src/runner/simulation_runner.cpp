@@ -378,8 +378,8 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
         if (context.record_trajectory) world.loose_piece_poses_W(sample.loose_piece_poses_W);
         sample.contacts.clear();
         for (const sim::Contact& c : world.contacts()) {
-          sample.contacts.push_back(
-              {c.part, c.flipper, c.p_W, c.n_W, c.normal_impulse_Ns, c.link == model.root_link});
+          sample.contacts.push_back({c.part, c.flipper, c.p_W, c.n_W, c.normal_impulse_Ns,
+                                     c.link == model.root_link, c.feature});
         }
         observer.observe(sample);
       }

@@ -178,6 +178,7 @@ void TerrainCollision::build_edge_info() {
   }
   triangle_normal_.resize(n_tri);
   smooth_edge_.assign(n_tri, {false, false, false});
+  crease_edge_.assign(n_tri, {false, false, false});
   std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> edges;  // -> (triangle, edge)
   for (size_t t = 0; t < n_tri; ++t) {
     const int* tri = &indices_[3 * t];
@@ -204,8 +205,25 @@ void TerrainCollision::build_edge_info() {
         smooth = (far - vertex(indices_[3 * t])).dot(n_t) > 1e-9;
       }
       smooth_edge_[t][e] = smooth;
+      crease_edge_[t][e] = !smooth;
     }
   }
+}
+
+double TerrainCollision::edge_distance(size_t t, int e, const btVector3& p) const {
+  const int* tri = &indices_[3 * t];
+  const btVector3 va = vertex(tri[e]);
+  const btVector3 ab = vertex(tri[(e + 1) % 3]) - va;
+  const double s = std::clamp((p - va).dot(ab) / ab.length2(), 0.0, 1.0);
+  return (p - (va + s * ab)).length();
+}
+
+bool TerrainCollision::near_crease(size_t t, const btVector3& p_W, double reach_m) const {
+  if (t >= crease_edge_.size()) return false;
+  for (int e = 0; e < 3; ++e) {
+    if (crease_edge_[t][e] && edge_distance(t, e, p_W) < reach_m) return true;
+  }
+  return false;
 }
 
 void TerrainCollision::fix_internal_edge(btManifoldPoint& cp, bool terrain_is_a) const {
@@ -218,13 +236,7 @@ void TerrainCollision::fix_internal_edge(btManifoldPoint& cp, bool terrain_is_a)
   constexpr double kEdgeDistance = 0.01;
   bool near_smooth = false;
   for (int e = 0; e < 3 && !near_smooth; ++e) {
-    if (!smooth_edge_[t][e]) continue;
-    const int a = tri[e], b = tri[(e + 1) % 3];
-    const btVector3 va = vertex(a);
-    const btVector3 vb = vertex(b);
-    const btVector3 ab = vb - va;
-    const double s = std::clamp((p_terrain - va).dot(ab) / ab.length2(), 0.0, 1.0);
-    near_smooth = (p_terrain - (va + s * ab)).length() < kEdgeDistance;
+    near_smooth = smooth_edge_[t][e] && edge_distance(t, e, p_terrain) < kEdgeDistance;
   }
   if (!near_smooth) return;
   // normalWorldOnB points from B to A.

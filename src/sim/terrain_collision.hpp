@@ -47,10 +47,16 @@ class TerrainCollision {
   size_t triangle_count() const { return triangle_normal_.size(); }
   const btVector3& triangle_normal(size_t t) const { return triangle_normal_[t]; }
   bool smooth_edge(size_t t, int e) const { return smooth_edge_[t][e]; }
+  /// Whether `p_W` lies within `reach_m` of a convex crease of triangle `t`: an edge shared with
+  /// a neighbour that turns away from it by more than 1° (a step's edge, a stair's nosing), not
+  /// a flat seam, a concave corner or the mesh's border. False for t out of range.
+  bool near_crease(size_t t, const btVector3& p_W, double reach_m) const;
 
  private:
   void build_edge_info();
   btVector3 vertex(int i) const;
+  /// Distance from p to edge e of triangle t, m.
+  double edge_distance(size_t t, int e, const btVector3& p) const;
 
   btDynamicsWorld& world_;
   std::vector<btScalar> vertices_;
@@ -61,6 +67,7 @@ class TerrainCollision {
   double min_z_ = 0.0;
   std::vector<btVector3> triangle_normal_;
   std::vector<std::array<bool, 3>> smooth_edge_;
+  std::vector<std::array<bool, 3>> crease_edge_;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;  // hulls of solids and pieces
   std::vector<std::unique_ptr<btRigidBody>> solid_bodies_;
   std::vector<std::unique_ptr<btRigidBody>> loose_bodies_;

@@ -132,6 +132,9 @@ struct World::Impl {
              const std::array<double, 4>& q0);
   void prepare_contacts();
   void collect_contacts();
+  /// What a contact touches on the terrain body tagged `tag`: at `triangle` of the mesh, at
+  /// `p_terrain_W`.
+  core::TerrainFeature terrain_feature(int tag, int triangle, const btVector3& p_terrain_W) const;
   void check_divergence();
   void update_energy();
   std::string body_name(int index) const;
@@ -296,6 +299,18 @@ std::string World::Impl::body_name(int index) const {
   return "loose piece " + std::to_string(index - static_cast<int>(robot->bodies.size()));
 }
 
+core::TerrainFeature World::Impl::terrain_feature(int tag, int triangle,
+                                                  const btVector3& p_terrain_W) const {
+  if (tag == kTagLoose) return core::TerrainFeature::kLoosePiece;
+  if (tag == kTagSolid) return core::TerrainFeature::kPiece;
+  if (tag == kTagTerrain && triangle >= 0 &&
+      terrain_collision->near_crease(static_cast<size_t>(triangle), p_terrain_W,
+                                     core::kEdgeReach_m)) {
+    return core::TerrainFeature::kEdge;
+  }
+  return core::TerrainFeature::kFace;
+}
+
 void World::Impl::collect_contacts() {
   contacts.clear();
   const int n = dispatcher->getNumManifolds();
@@ -327,6 +342,8 @@ void World::Impl::collect_contacts() {
       c.normal_impulse_Ns = cp.getAppliedImpulse();
       c.depth_m = -cp.getDistance();
       c.with_loose_piece = other_object->getUserIndex2() == kTagLoose;
+      c.feature = terrain_feature(other_object->getUserIndex2(), robot0 ? cp.m_index1 : cp.m_index0,
+                                  robot0 ? cp.getPositionWorldOnB() : cp.getPositionWorldOnA());
       contacts.push_back(c);
     }
   }

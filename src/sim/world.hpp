@@ -40,6 +40,7 @@ struct Contact {
   double normal_impulse_Ns = 0.0;        ///< normal impulse of the last step, N s (>= 0)
   double depth_m = 0.0;                  ///< penetration, m (>= 0 when touching)
   bool with_loose_piece = false;         ///< the other body is a loose piece, not static terrain
+  core::TerrainFeature feature = core::TerrainFeature::kFace;  ///< what of the terrain it touches
 };
 
 /// State of one joint. Angles follow the URDF axis; for the crawler's flippers positive raises

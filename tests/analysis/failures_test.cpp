@@ -51,6 +51,9 @@ TEST(FailureSignature, SaysHowTheTrialEndedInWords) {
   EXPECT_EQ(stuck->description(),
             "stuck, level, in traversing mode, flipper side plates touching, LB flipper(s) short "
             "of their targets");
+  json modeless = failed("c", "tipped_over", 1, 0.0, -1.4, {"main_belt"});
+  modeless["metrics"]["end"]["mode"] = "none";  // a baseline without modes
+  EXPECT_EQ(failure_signature(modeless)->description(), "tipped over backwards");
   EXPECT_FALSE(failure_signature({{"outcome", "success"}}).has_value());
   const auto error = failure_signature(
       {{"outcome", "error"}, {"message", "exceeded the wall-clock limit of 600 s"}});
@@ -59,6 +62,59 @@ TEST(FailureSignature, SaysHowTheTrialEndedInWords) {
   const auto old = failure_signature({{"outcome", "stuck"}, {"metrics", json::object()}});
   EXPECT_EQ(old->tilt, "?");
   EXPECT_EQ(old->description(), "stuck");
+}
+
+json with_terrain(json record, const json& recent_terrain) {
+  record["metrics"]["end"]["recent_terrain"] = recent_terrain;
+  return record;
+}
+
+TEST(FailureSignature, NamesWhatOfTheTerrainThePartsItRestsOnTouched) {
+  // The chassis on a step's edge while the belts are on the tread: the chassis decides.
+  const auto high_centred =
+      failure_signature(with_terrain(failed("s#1", "stuck", 1.0, 0.0, -0.1, {"main_belt", "hull"}),
+                                     {{"main_belt", {"face"}}, {"hull", {"edge"}}}));
+  EXPECT_EQ(high_centred->terrain, "edge");
+  EXPECT_EQ(high_centred->description(),
+            "stuck, level, in traversing mode, the chassis touching at an edge");
+  // Belts only, on the ground and on a rubble piece: the piece is the more particular.
+  const auto on_piece = failure_signature(
+      with_terrain(failed("s#2", "tipped_over", 1.0, 1.4, 0.0, {"main_belt", "flipper_belt.LF"}),
+                   {{"main_belt", {"face"}}, {"flipper_belt.LF", {"face", "piece"}}}));
+  EXPECT_EQ(on_piece->terrain, "rubble piece");
+  EXPECT_EQ(on_piece->description(),
+            "tipped over onto its right, in traversing mode, on a rubble piece");
+  // Belts on faces only, a loose piece under a side plate; records without the field.
+  EXPECT_EQ(failure_signature(with_terrain(failed("s#3", "stuck", 1, 0, 0, {"main_belt"}),
+                                           {{"main_belt", {"face"}}}))
+                ->terrain,
+            "faces");
+  EXPECT_EQ(failure_signature(
+                with_terrain(failed("s#4", "stuck", 1, 0, 0, {"main_belt", "flipper_side.RB"}),
+                             {{"main_belt", {"edge"}}, {"flipper_side.RB", {"loose_piece"}}}))
+                ->terrain,
+            "loose piece");
+  EXPECT_EQ(failure_signature(failed("s#5", "stuck", 1, 0, 0, {"main_belt"}))->terrain, "?");
+  EXPECT_EQ(failure_signature(failed("s#6", "stuck", 1, 0, 0, {}))->terrain, "nothing");
+}
+
+TEST(FailureClusters, ATerrainFeatureMostMembersShareIsNamed) {
+  const json edge = {{"main_belt", {"edge"}}};
+  std::vector<json> records = {
+      with_terrain(failed("s#0", "stuck", 1.0, 0, 0, {"main_belt"}), edge),
+      with_terrain(failed("s#1", "stuck", 1.1, 0, 0, {"main_belt"}), edge),
+      with_terrain(failed("s#2", "stuck", 1.2, 0, 0, {"main_belt"}), {{"main_belt", {"face"}}}),
+  };
+  std::vector<const json*> pointers;
+  for (const json& r : records) pointers.push_back(&r);
+  const std::vector<FailureCluster> clusters = cluster_failures(pointers);
+  ASSERT_EQ(clusters.size(), 1u);
+  EXPECT_EQ(clusters[0].terrain.at("edge"), 2u);
+  EXPECT_EQ(clusters[0].description(),
+            "stuck, level, in traversing mode; only belts touching in 3 of 3; touching an edge in "
+            "2 of 3; every flipper at its target in 3 of 3");
+  EXPECT_EQ(clusters[0].mechanism(), "stuck, level, in traversing mode");
+  EXPECT_EQ(failure_clusters_json(clusters)[0]["terrain"]["faces"], 1);
 }
 
 TEST(FailureClusters, TheSameSignatureIsOneGroupTheLargestFirst) {

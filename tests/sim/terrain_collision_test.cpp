@@ -75,6 +75,25 @@ TEST(TerrainCollision, ARidgeIsAnEdgeAValleyAndDuplicatedVerticesAreNot) {
 
 /// A contact of a robot body (B) 2 mm into the terrain (A) at `p`, with the normal a convex
 /// shape would get from the edge it touches: tilted by 30° about the x axis.
+TEST(TerrainCollision, OnlyPointsNearARidgeAreNearACrease) {
+  EmptyWorld w;
+  const TerrainCollision ridge(folded_square(-0.2), 0.004, w.world);
+  const TerrainCollision flat(folded_square(0.0), 0.004, w.world);
+  const TerrainCollision valley(folded_square(0.2), 0.004, w.world);
+  // 5 mm off the diagonal of triangle 0 (below it in y), and 3 cm off it.
+  const btVector3 near_diagonal(0.5 + 0.0035, 0.5 - 0.0035, 0.0);
+  const btVector3 away(0.5 + 0.021, 0.5 - 0.021, 0.0);
+  EXPECT_TRUE(ridge.near_crease(0, near_diagonal, 0.01));
+  EXPECT_FALSE(ridge.near_crease(0, away, 0.01));
+  EXPECT_TRUE(ridge.near_crease(0, away, 0.05));
+  // A flat seam, a valley and the border are not creases.
+  EXPECT_FALSE(flat.near_crease(0, near_diagonal, 0.01));
+  EXPECT_FALSE(valley.near_crease(0, near_diagonal, 0.01));
+  EXPECT_FALSE(
+      ridge.near_crease(0, btVector3(0.5, 0.001, 0.0), 0.01));  // by the (0,0)-(1,0) border
+  EXPECT_FALSE(ridge.near_crease(7, near_diagonal, 0.01));      // no such triangle
+}
+
 btManifoldPoint robot_contact(const btVector3& p, int triangle) {
   const btVector3 tilted = btVector3(0, std::sin(0.5236), -std::cos(0.5236));  // B to A: down
   const btVector3 on_robot = p - btVector3(0, 0, 0.002);
