@@ -150,8 +150,15 @@ double LogisticThresholdPosterior::crossing_quantile(const std::vector<double>& 
 }
 
 ThresholdEstimate LogisticThresholdPosterior::estimate() const {
+  return estimate(config_.confidence);
+}
+
+ThresholdEstimate LogisticThresholdPosterior::estimate(double confidence) const {
+  if (!(confidence > 0.0 && confidence < 1.0)) {
+    throw std::invalid_argument("threshold search: the confidence must be in (0, 1)");
+  }
   const std::vector<double> marginal = crossing_marginal(weights());
-  const double tail = (1.0 - config_.confidence) / 2.0;
+  const double tail = (1.0 - confidence) / 2.0;
   ThresholdEstimate e;
   e.median = crossing_quantile(marginal, 0.5);
   e.lower = crossing_quantile(marginal, tail);

@@ -23,6 +23,13 @@ struct ThresholdSearchConfig {
   Trend trend = Trend::kFalling;
 };
 
+/// The level of each of `searches` intervals so that all of them hold together with
+/// `confidence` (a band over a contour's slices): 1 - (1 - confidence) / searches, Bonferroni's
+/// bound, which needs nothing about how the searches' errors relate.
+constexpr double simultaneous_level(double confidence, size_t searches) {
+  return 1.0 - (1.0 - confidence) / static_cast<double>(searches < 1 ? 1 : searches);
+}
+
 /// Where the success probability crosses the target.
 struct ThresholdEstimate {
   double median = 0.0;  ///< posterior median of the crossing
@@ -49,6 +56,8 @@ class LogisticThresholdPosterior {
   void add(double x, bool success) { add(x, success ? 1 : 0, 1); }
 
   ThresholdEstimate estimate() const;
+  /// The same at another confidence in (0, 1) (the posterior does not depend on it).
+  ThresholdEstimate estimate(double confidence) const;
 
   /// The next `count` trials' parameter values, lattice points inside the range. Each is the
   /// point where one more trial most reduces the expected posterior variance of the crossing

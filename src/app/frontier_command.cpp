@@ -4,7 +4,11 @@
 #include <memory>
 
 #include "app/run_command.hpp"
+#include "core/error.hpp"
 #include "study/frontier.hpp"
+#ifdef CRAWLBENCH_HAVE_MPI
+#include "distributed/mpi_run.hpp"
+#endif
 
 namespace crawlbench::app {
 
@@ -28,6 +32,8 @@ void add_frontier_command(CLI::App& app, CommandResult& result, batch::RunnerFac
   auto trend = std::make_shared<std::string>("falling");
   auto confidence = std::make_shared<double>(-1.0);
   auto width = std::make_shared<double>(-1.0);
+  auto band = std::make_shared<std::string>("simultaneous");
+  auto mpi = std::make_shared<bool>(false);
   command->add_option("suite", *suite, "The suite file (kind: suite)")->required();
   command->add_option("--scenario", options->scenario, "The scenario to search in")->required();
   command
@@ -67,9 +73,19 @@ void add_frontier_command(CLI::App& app, CommandResult& result, batch::RunnerFac
       ->add_option("--slices", options->slices,
                    "Values of the second --param, evenly over its range (default 6)")
       ->check(CLI::Range(2, 1000));
+  command
+      ->add_option("--band", *band,
+                   "With a second --param: simultaneous (default): the whole contour lies in "
+                   "the band with the --confidence (each slice's interval at 1 - (1 - C)/M, "
+                   "Bonferroni); pointwise: each slice's interval alone at C (narrower)")
+      ->check(CLI::IsMember({"simultaneous", "pointwise"}));
   add_run_folder_flags(command, *flags, "results/<suite>-frontier-<UTC timestamp>/",
                        "Continue the search in the output folder: its recorded trials are "
                        "reused");
+  command->add_flag("--mpi", *mpi,
+                    "Over the ranks of an MPI job (mpirun -np N crawlbench frontier ... --mpi): "
+                    "rank 0 runs the search and writes the outputs, every rank runs -j workers "
+                    "of each round's trials; the same records and estimate as without");
   command->callback([=, &result]() {
     study::FrontierOptions o = *options;
     o.run.suite_file = *suite;
@@ -80,9 +96,20 @@ void add_frontier_command(CLI::App& app, CommandResult& result, batch::RunnerFac
     o.trend = *trend == "rising" ? analysis::Trend::kRising : analysis::Trend::kFalling;
     if (*confidence >= 0) o.confidence = *confidence;
     if (*width > 0) o.width = *width;
+    o.simultaneous_band = *band == "simultaneous";
     const InterruptScope interrupt;
-    const study::FrontierReport report =
-        study::run_frontier(o, factory, std::cout, std::cerr, interrupt.flag());
+    study::FrontierReport report;
+    if (*mpi) {
+#ifdef CRAWLBENCH_HAVE_MPI
+      const TerminationScope termination;
+      report = distributed::run_frontier_mpi(o, factory, std::cout, std::cerr, interrupt.flag(),
+                                             termination.signal());
+#else
+      throw core::InputError(kBuiltWithoutMpi);
+#endif
+    } else {
+      report = study::run_frontier(o, factory, std::cout, std::cerr, interrupt.flag());
+    }
     result.exit_code =
         report.exit_code == 0 ? core::ExitCode::kOk : static_cast<core::ExitCode>(report.exit_code);
   });

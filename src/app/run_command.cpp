@@ -40,6 +40,15 @@ InterruptScope::InterruptScope() {
 
 InterruptScope::~InterruptScope() { std::signal(SIGINT, previous_); }
 
+TerminationScope::TerminationScope() {
+  g_terminated_by.store(0);
+  previous_ = std::signal(SIGTERM, on_sigterm);
+}
+
+TerminationScope::~TerminationScope() { std::signal(SIGTERM, previous_); }
+
+const std::atomic<int>* TerminationScope::signal() const { return &g_terminated_by; }
+
 const std::atomic<bool>* InterruptScope::flag() const { return &g_interrupted; }
 
 batch::RunnerFactory default_runner_factory() { return runner::simulation_runner_factory(); }
@@ -153,20 +162,11 @@ void add_run_command(CLI::App& app, CommandResult& result, batch::RunnerFactory 
     {
       if (*mpi) {
 #ifdef CRAWLBENCH_HAVE_MPI
-        g_terminated_by.store(0);
-        auto previous_term = std::signal(SIGTERM, on_sigterm);
-        try {
-          report = distributed::run_suite_mpi(o, run_factory, std::cout, std::cerr, &g_interrupted,
-                                              &g_terminated_by);
-        } catch (...) {
-          std::signal(SIGTERM, previous_term);
-          throw;
-        }
-        std::signal(SIGTERM, previous_term);
+        const TerminationScope termination;
+        report = distributed::run_suite_mpi(o, run_factory, std::cout, std::cerr, &g_interrupted,
+                                            termination.signal());
 #else
-        throw core::InputError(
-            "--mpi: this crawlbench was built without MPI (configure with "
-            "MPI installed and -DCRAWLBENCH_WITH_MPI=ON)");
+        throw core::InputError(kBuiltWithoutMpi);
 #endif
       } else {
         report = study::run_suite(o, run_factory, std::cout, std::cerr, &g_interrupted);

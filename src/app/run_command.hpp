@@ -27,6 +27,26 @@ class InterruptScope {
   void (*previous_)(int);
 };
 
+/// While it lives, SIGTERM (how mpirun ends a job when a rank dies, and srun at the time limit)
+/// is stored in `signal()` instead of ending the process: under --mpi the rank stops its trials
+/// and rank 0 says which were in flight (distributed/mpi_run.hpp).
+class TerminationScope {
+ public:
+  TerminationScope();
+  ~TerminationScope();
+  TerminationScope(const TerminationScope&) = delete;
+  TerminationScope& operator=(const TerminationScope&) = delete;
+  const std::atomic<int>* signal() const;
+
+ private:
+  void (*previous_)(int);
+};
+
+/// What --mpi says in a build without MPI.
+inline constexpr const char* kBuiltWithoutMpi =
+    "--mpi: this crawlbench was built without MPI (configure with MPI installed and "
+    "-DCRAWLBENCH_WITH_MPI=ON)";
+
 /// The options of every command that runs trials into a results folder (`run`, `frontier`):
 /// -o, -j, --isolate, --record, --resume, --wall-limit, --terrain-dir, -q.
 struct RunFolderFlags {

@@ -99,4 +99,36 @@ DecodedResult decode_result(const std::string& text) {
   return r;
 }
 
+std::string encode_assignment(const std::vector<TrialRef>& refs) {
+  std::ostringstream out;
+  out.precision(17);
+  for (const TrialRef& ref : refs) {
+    out << ref.scenario << " " << ref.index;
+    for (const batch::ParameterOverride& o : ref.overrides)
+      out << " " << o.key_path << " " << o.value;
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::vector<TrialRef> decode_assignment(const std::string& text, const batch::SuiteSpec& suite) {
+  std::vector<TrialRef> refs;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream fields(line);
+    TrialRef ref;
+    if (!(fields >> ref.scenario >> ref.index) || ref.scenario >= suite.scenarios.size()) {
+      throw std::runtime_error("malformed MPI assignment: '" + line + "'");
+    }
+    ref.id = batch::trial_id(suite.scenarios[ref.scenario].name, ref.index);
+    for (batch::ParameterOverride o; fields >> o.key_path;) {
+      if (!(fields >> o.value))
+        throw std::runtime_error("malformed MPI assignment: '" + line + "'");
+      ref.overrides.push_back(o);
+    }
+    refs.push_back(std::move(ref));
+  }
+  return refs;
+}
+
 }  // namespace crawlbench::distributed

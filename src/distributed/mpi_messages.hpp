@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "batch/scheduler.hpp"
 #include "batch/suite.hpp"
@@ -17,7 +18,7 @@ namespace crawlbench::distributed {
 /// Point-to-point tags. Rank 0 broadcasts the setup; everything else is one of these.
 /// rank -> 0: int32, idle slots wanting trials.
 inline constexpr int kTagRequest = 1;
-/// 0 -> rank: uint64 pairs (scenario, index); none = no more work.
+/// 0 -> rank: text, the trials to run (encode_assignment); none = no more work.
 inline constexpr int kTagAssign = 2;
 /// rank -> 0: "scenario index\n" + record line + trajectory JSON (encode_result).
 inline constexpr int kTagResult = 3;
@@ -81,5 +82,14 @@ struct DecodedResult {
 
 /// The trial encode_result wrote; throws std::runtime_error for a message it did not write.
 DecodedResult decode_result(const std::string& text);
+
+/// Trials handed to a rank: one line per trial, "scenario index", then for each parameter
+/// override (a frontier search's values) " key value" with the value exact to the bit (17
+/// significant digits). Empty: no more work.
+std::string encode_assignment(const std::vector<batch::TrialRef>& refs);
+/// The trials encode_assignment wrote, with their ids from `suite`'s scenario names; throws
+/// std::runtime_error for a message it did not write or a scenario `suite` does not have.
+std::vector<batch::TrialRef> decode_assignment(const std::string& text,
+                                               const batch::SuiteSpec& suite);
 
 }  // namespace crawlbench::distributed

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "study/frontier.hpp"
 #include "study/run.hpp"
 
 namespace crawlbench::distributed {
@@ -38,6 +39,15 @@ study::RunReport run_suite_mpi(const study::RunOptions& options,
                                const batch::RunnerFactory& factory, std::ostream& out,
                                std::ostream& err, const std::atomic<bool>* cancel = nullptr,
                                const std::atomic<int>* terminated_by = nullptr);
+
+/// `crawlbench frontier ... --mpi`: the same search as run_frontier, each round's trials spread
+/// over the ranks as run_suite_mpi spreads a run's (rank 0 owns the folder and the search; a
+/// rank asking for work between rounds waits for the next). Same options, signals and refusals
+/// as run_suite_mpi; the records and the estimate are those of a local search.
+study::FrontierReport run_frontier_mpi(const study::FrontierOptions& options,
+                                       const batch::RunnerFactory& factory, std::ostream& out,
+                                       std::ostream& err, const std::atomic<bool>* cancel = nullptr,
+                                       const std::atomic<int>* terminated_by = nullptr);
 
 /// One trial handed to a rank, as `mpi_queue.log` holds it.
 struct QueueAssignment {

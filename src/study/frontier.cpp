@@ -213,7 +213,12 @@ FrontierReport run_frontier(const FrontierOptions& options, const batch::RunnerF
   config.lower = searched.lower;
   config.upper = searched.upper;
   config.target = options.target;
-  config.confidence = confidence;
+  // A band is read as one statement about the whole contour, so by default it is made to hold
+  // as one: Bonferroni's bound needs no assumption about how the slices' errors relate.
+  const bool simultaneous = across && options.simultaneous_band;
+  const double slice_confidence =
+      simultaneous ? analysis::simultaneous_level(confidence, options.slices) : confidence;
+  config.confidence = slice_confidence;
   config.trend = options.trend;
   std::vector<Line> lines;
   const size_t line_count = across ? options.slices : 1;
@@ -245,7 +250,9 @@ FrontierReport run_frontier(const FrontierOptions& options, const batch::RunnerF
       {"width", options.width ? json(*options.width) : json()}};
   identity["across"] = across ? json{{"key", across->key},
                                      {"range", {across->lower, across->upper}},
-                                     {"slices", options.slices}}
+                                     {"slices", options.slices},
+                                     {"band", simultaneous ? "simultaneous" : "pointwise"},
+                                     {"slice_confidence", slice_confidence}}
                               : json();
   RunOptions run = options.run;
   run.extra_context["frontier"] = identity;
@@ -311,7 +318,11 @@ FrontierReport run_frontier(const FrontierOptions& options, const batch::RunnerF
       progress.finished(it->second.value("outcome", "") == "success");
     }
     try {
-      batch::run_trials(suite, todo, *runner, scheduler, on_finished);
+      if (run.executor) {
+        run.executor(suite, todo, *runner, scheduler, dir, on_finished);
+      } else {
+        batch::run_trials(suite, todo, *runner, scheduler, on_finished);
+      }
     } catch (const core::FileError& e) {
       progress.close();
       throw core::FileError(std::string(e.what()) + "\nthe search stopped; its trials so far " +
@@ -362,7 +373,11 @@ FrontierReport run_frontier(const FrontierOptions& options, const batch::RunnerF
   frontier["lines"] = json::array();
   std::ostringstream table;
   table << "frontier of " << scenario.name << ": " << searched.key
-        << " where P(success) = " << options.target << ", " << confidence * 100 << " % interval"
+        << " where P(success) = " << options.target << ", " << confidence * 100
+        << (across ? (simultaneous ? " % band (simultaneous: each slice at " +
+                                         format_value(slice_confidence * 100) + " %)"
+                                   : std::string(" % band (pointwise)"))
+                   : std::string(" % interval"))
         << (options.trend == Trend::kFalling ? " (success falls as it grows)\n"
                                              : " (success rises as it grows)\n");
   for (const Line& line : lines) {
@@ -374,7 +389,7 @@ FrontierReport run_frontier(const FrontierOptions& options, const batch::RunnerF
     json curve = json::array();
     for (int i = 0; i <= 40; ++i) {
       const double x = config.lower + (config.upper - config.lower) * i / 40.0;
-      const auto point = line.posterior.success_probability(x, confidence);
+      const auto point = line.posterior.success_probability(x, slice_confidence);
       curve.push_back(
           {{"x", x}, {"mean", point.mean}, {"lower", point.lower}, {"upper", point.upper}});
     }

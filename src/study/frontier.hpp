@@ -39,8 +39,11 @@ struct FrontierOptions {
   SearchParameter searched;
   std::optional<SearchParameter> across;  ///< a second parameter: one search per slice
   size_t slices = 6;                      ///< of `across`, evenly over its range, >= 2
-  double target = 0.9;                    ///< success probability, in (0, 1)
-  std::optional<double> confidence;       ///< in (0, 1); absent = the suite's statistics
+  /// With `across`: the slices' intervals together hold the whole contour with the confidence
+  /// (each at 1 - (1 - C) / slices, Bonferroni); false: each alone at C.
+  bool simultaneous_band = true;
+  double target = 0.9;               ///< success probability, in (0, 1)
+  std::optional<double> confidence;  ///< in (0, 1); absent = the suite's statistics
   analysis::Trend trend = analysis::Trend::kFalling;
   size_t budget = 120;  ///< trials per search (per slice with `across`), >= 1
   size_t batch = 8;     ///< trials placed at once, run in parallel, >= 1

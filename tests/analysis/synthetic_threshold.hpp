@@ -27,9 +27,9 @@ struct LogisticTruth {
 };
 
 /// The adaptive search: batches of `batch` trials placed by next_batch until `budget`.
-inline ThresholdEstimate adaptive_search(const ThresholdSearchConfig& config,
-                                         const LogisticTruth& truth, size_t budget, size_t batch,
-                                         uint64_t seed) {
+inline LogisticThresholdPosterior adaptive_posterior(const ThresholdSearchConfig& config,
+                                                     const LogisticTruth& truth, size_t budget,
+                                                     size_t batch, uint64_t seed) {
   core::Rng rng(seed);
   LogisticThresholdPosterior posterior(config);
   while (posterior.trials() < budget) {
@@ -37,7 +37,14 @@ inline ThresholdEstimate adaptive_search(const ThresholdSearchConfig& config,
       posterior.add(x, rng.bernoulli(truth.probability(x)));
     }
   }
-  return posterior.estimate();
+  return posterior;
+}
+
+/// Its estimate at the configured confidence.
+inline ThresholdEstimate adaptive_search(const ThresholdSearchConfig& config,
+                                         const LogisticTruth& truth, size_t budget, size_t batch,
+                                         uint64_t seed) {
+  return adaptive_posterior(config, truth, budget, batch, seed).estimate();
 }
 
 /// The same model fitted to a uniform grid: `points` values over the range, `per_point`

@@ -54,5 +54,30 @@ TEST(MpiMessages, AMessageItDidNotWriteIsRefused) {
   EXPECT_THROW(decode_result("1 2\n{\"record\": 1}"), std::runtime_error);  // record cut short
 }
 
+TEST(MpiMessages, AnAssignmentCarriesEachTrialAndItsSearchedValuesExactly) {
+  batch::SuiteSpec suite;
+  suite.scenarios.resize(2);
+  suite.scenarios[0].name = "flat";
+  suite.scenarios[1].name = "step";
+  batch::TrialRef plain{0, 4, "flat#4", {}};
+  batch::TrialRef searched{1, 18446744073709551615u, "step#18446744073709551615", {}};
+  searched.overrides = {{"terrain.height_m", 0.1 + 0.2}, {"start.yaw_deg", -1.0 / 3.0}};
+  const std::vector<batch::TrialRef> back =
+      decode_assignment(encode_assignment({plain, searched}), suite);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].id, "flat#4");
+  EXPECT_TRUE(back[0].overrides.empty());
+  EXPECT_EQ(back[1].index, searched.index);
+  EXPECT_EQ(back[1].id, searched.id);
+  ASSERT_EQ(back[1].overrides.size(), 2u);
+  EXPECT_EQ(back[1].overrides[0].key_path, "terrain.height_m");
+  EXPECT_EQ(back[1].overrides[0].value, 0.1 + 0.2);  // bit for bit
+  EXPECT_EQ(back[1].overrides[1].value, -1.0 / 3.0);
+  EXPECT_TRUE(decode_assignment(encode_assignment({}), suite).empty());
+  EXPECT_THROW(decode_assignment("2 0\n", suite), std::runtime_error);  // no scenario 2
+  EXPECT_THROW(decode_assignment("1 0 terrain.height_m\n", suite), std::runtime_error);
+  EXPECT_THROW(decode_assignment("x\n", suite), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace crawlbench::distributed

@@ -171,6 +171,35 @@ TEST_F(MpiRun, ARankWithAnotherSuiteIsLeftOutAndTheRunCompletes) {
   EXPECT_EQ(read_text(out / "mpi_queue.log").find("\n1 "), std::string::npos);
 }
 
+// `crawlbench frontier --mpi`: each round of the search spread over the ranks. The values a
+// round tries depend only on the outcomes before it, so the records and the estimate are those of
+// a local search; ranks wait between rounds, and a refused resume lets them go.
+TEST_F(MpiRun, AFrontierSearchOverTwoRanksIsTheLocalSearch) {
+  const auto frontier_line = [&](const fs::path& out, const std::string& extra) {
+    return std::string(SYNTHETIC_CRAWLBENCH) + " frontier " + suite_.string() +
+           " --scenario random --param terrain.height_m --budget 24 --batch 6 -q -o " +
+           out.string() + " " + extra;
+  };
+  ASSERT_EQ(shell(frontier_line(dir_ / "local", "-j 2") + " > /dev/null 2>&1"), 0);
+  const std::string log = (dir_ / "mpi.log").string();
+  ASSERT_EQ(shell(mpirun(2) + frontier_line(dir_ / "mpi", "-j 1 --mpi") + " > " + log + " 2>&1"), 0)
+      << read_text(log);
+  ASSERT_EQ(stable_lines(dir_ / "local").size(), 24u);
+  EXPECT_EQ(stable_lines(dir_ / "mpi"), stable_lines(dir_ / "local"));
+  const json local = json::parse(read_text(dir_ / "local" / "frontier.json"));
+  const json mpi = json::parse(read_text(dir_ / "mpi" / "frontier.json"));
+  EXPECT_EQ(mpi["lines"][0]["estimate"], local["lines"][0]["estimate"]);
+  EXPECT_EQ(mpi["lines"][0]["rounds"].size(), 4u);
+  EXPECT_EQ(json::parse(read_text(dir_ / "mpi" / "run.json"))["mpi"]["ranks"], 2);
+  const std::string queue = read_text(dir_ / "mpi" / "mpi_queue.log");
+  EXPECT_NE(queue.find("\n1 "), std::string::npos) << "rank 1 took trials\n" << queue;
+  // Resumed with another target: refused on rank 0, and rank 1 is let go (no hang).
+  EXPECT_EQ(shell(mpirun(2) + frontier_line(dir_ / "mpi", "--mpi --resume --target 0.8") + " > " +
+                  log + " 2>&1"),
+            2)
+      << read_text(log);
+}
+
 /// The pid of the rank `rank` of the job writing to `out` (OpenMPI puts the rank into each
 /// process's environment), or -1.
 pid_t find_rank(const fs::path& out, int rank) {

@@ -211,6 +211,20 @@ TEST_F(Frontier, ASecondParameterGivesOneSearchPerSlice) {
   EXPECT_EQ(*report.lines[2].across_value, 0.6);
   for (const FrontierLine& line : report.lines) EXPECT_EQ(line.trials, 24u);
   EXPECT_EQ(batch::read_records(dir_ / "contour" / "trials.jsonl").size(), 72u);
+  // The band holds the whole contour at 95 %: each slice's interval at 1 - 0.05/3.
+  const json frontier = batch::read_json_file(dir_ / "contour" / "frontier.json");
+  EXPECT_EQ(frontier["across"]["band"], "simultaneous");
+  EXPECT_NEAR(frontier["across"]["slice_confidence"].get<double>(), 1.0 - 0.05 / 3, 1e-12);
+  // Pointwise intervals: the same trials (the design does not depend on the level), each
+  // interval at 95 % alone, so none wider.
+  o.run.output_dir = dir_ / "pointwise";
+  o.simultaneous_band = false;
+  const FrontierReport pointwise = run(o);
+  EXPECT_EQ(stable_lines("pointwise"), stable_lines("contour"));
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_LE(pointwise.lines[i].estimate.upper - pointwise.lines[i].estimate.lower,
+              report.lines[i].estimate.upper - report.lines[i].estimate.lower);
+  }
 }
 
 TEST_F(Frontier, TheCommandLineReadsTheRangesTheTrendAndTheBudget) {

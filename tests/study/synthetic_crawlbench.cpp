@@ -1,10 +1,11 @@
-// `crawlbench run` and `crawlbench merge` with the synthetic test runner instead of the physics
+// `crawlbench run`, `frontier` and `merge` with the synthetic test runner instead of the physics
 // trial: a program for tests that must start processes (mpirun, Slurm jobs) but not simulate.
 
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
 
+#include "app/frontier_command.hpp"
 #include "app/merge_command.hpp"
 #include "app/run_command.hpp"
 #include "core/config_reader.hpp"
@@ -12,13 +13,15 @@
 
 int main(int argc, char** argv) {
   using crawlbench::core::ExitCode;
-  CLI::App app("crawlbench run/merge with the synthetic test runner (no physics)",
+  CLI::App app("crawlbench run/frontier/merge with the synthetic test runner (no physics)",
                "synthetic_crawlbench");
   app.require_subcommand(1);
   crawlbench::app::CommandResult result;
-  crawlbench::app::add_run_command(app, result, [](const crawlbench::batch::SuiteSpec&) {
+  const crawlbench::batch::RunnerFactory synthetic = [](const crawlbench::batch::SuiteSpec&) {
     return std::make_unique<crawlbench::batch::testing::SyntheticRunner>();
-  });
+  };
+  crawlbench::app::add_run_command(app, result, synthetic);
+  crawlbench::app::add_frontier_command(app, result, synthetic);
   crawlbench::app::add_merge_command(app, result);
   try {
     app.parse(argc, argv);
