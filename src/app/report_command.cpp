@@ -29,7 +29,14 @@ void add_report_command(CLI::App& app, CommandResult& result) {
       ->add_option("--picture-size", options->picture_width,
                    "Width of the perspective pictures in pixels (height 9/16 of it)")
       ->check(CLI::Range(64, 3840));
-  command->add_flag("--no-pictures", *no_pictures, "Leave out the Embree and top-down pictures");
+  command->add_flag("--no-pictures", *no_pictures,
+                    "Leave out the Embree and top-down pictures (and the videos)");
+  command
+      ->add_option("--videos", options->group_videos,
+                   "Failure groups, the largest first, whose representative gets a short replay "
+                   "video in the report when its trajectory was recorded (default 3; needs "
+                   "ffmpeg)")
+      ->check(CLI::Range(0, 1000));
   command->callback([=, &result]() {
     report::ReportOptions o = *options;
     o.output = *output;
@@ -40,6 +47,7 @@ void add_report_command(CLI::App& app, CommandResult& result) {
     std::cout << "wrote " << stats.file.string() << ": " << results.records().size() << " trials, "
               << stats.failures << " failures (" << stats.failures_listed << " in detail), "
               << stats.plots << " plots, " << stats.pictures << " pictures";
+    if (stats.videos) std::cout << ", " << stats.videos << " videos";
     if (!stats.warnings.empty()) std::cout << ", " << stats.warnings.size() << " warnings";
     std::cout << "\n";
     result.exit_code = core::ExitCode::kOk;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -111,6 +112,41 @@ std::string figure(const std::vector<uint8_t>& png, const std::string& caption, 
 std::vector<uint8_t> read_bytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+/// A failure group's representative as a short replay, embedded as an MP4 data URI so that the
+/// report stays one file: 320x180 at 10 frames/s, the whole trial in at most 20 s of video.
+/// A warning instead when it cannot be made (no ffmpeg, no trajectory).
+std::string replay_video(const ResultsFolder& results, const std::string& trial_id,
+                         const std::string& caption, const fs::path& scratch_dir,
+                         const std::shared_ptr<const sensors::EmbreeDevice>& device,
+                         ReportStats& stats, std::ostream& log) {
+  try {
+    const RecordedTrial trial = results.load(trial_id, true);
+    ReplayOptions replay;
+    fs::create_directories(scratch_dir);
+    replay.output =
+        scratch_dir / (fs::path(batch::trajectory_file_name(trial_id)).stem().string() + ".mp4");
+    replay.width = 320;
+    replay.height = 180;
+    replay.fps = 10.0;
+    const double duration_s = trial.trajectory.back().time_s - trial.trajectory.front().time_s;
+    replay.speed = std::clamp(duration_s / 20.0, 1.0, 100.0);
+    const ReplayStats made = write_replay(trial, replay, device);
+    ++stats.videos;
+    std::ostringstream text;
+    text << caption << " (" << made.frames << " frames, " << std::fixed << std::setprecision(1)
+         << replay.speed << "x real time)";
+    return "<figure style=\"width:320px;max-width:100%\"><video controls muted loop width=\"320\" "
+           "height=\"180\" src=\"" +
+           data_uri(read_bytes(replay.output), "video/mp4") + "\"></video><figcaption>" +
+           core::escape_xml(text.str()) + "</figcaption></figure>\n";
+  } catch (const std::exception& e) {
+    const std::string w = "no replay video of " + trial_id + ": " + e.what();
+    stats.warnings.push_back(w);
+    log << "crawlbench report: warning: " << w << "\n";
+    return "<p class=\"warn\">" + core::escape_xml(w) + "</p>\n";
+  }
 }
 
 /// Runs the plotting script; returns index.json's plots (empty on failure, with a warning).
@@ -570,6 +606,15 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
       ++stats.plots;
     }
     if (options.pictures) h << trial_pictures(results, id, options, device, true, stats, log);
+    // The first failures listed are the groups' representatives, the largest group first.
+    if (options.pictures && i < clusters.size() && static_cast<int>(i) < options.group_videos &&
+        results.trajectory_file(id)) {
+      h << replay_video(results, id,
+                        "Replay of " + id + ", one of " +
+                            std::to_string(clusters[i].members.size()) + ": " +
+                            clusters[i].mechanism(),
+                        plots_dir / "videos", device, stats, log);
+    }
     h << "</div>\n";
   }
   h << "<p style=\"color:#888;font-size:12px;margin-top:40px\">Written by crawlbench report. "

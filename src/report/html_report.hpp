@@ -22,12 +22,16 @@ struct ReportOptions {
   bool pictures = true;               ///< Embree and top-down pictures
   int picture_width = 640;            ///< px of perspective pictures, in [16, 3840]
   int picture_height = 360;           ///< px, in [16, 2160]
+  /// Failure groups (the largest first) whose representative gets a short replay video in the
+  /// report (when its trajectory was recorded), >= 0. Needs ffmpeg; without it, a warning.
+  int group_videos = 3;
 };
 
 /// What went into the report.
 struct ReportStats {
   int plots = 0;                      ///< plot images embedded
   int pictures = 0;                   ///< picture images embedded
+  int videos = 0;                     ///< replay videos embedded
   int failures = 0;                   ///< trials that did not succeed
   int failures_listed = 0;            ///< of those, shown in detail
   std::vector<std::string> warnings;  ///< what is missing and why (also in the report)

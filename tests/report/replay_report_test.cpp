@@ -251,6 +251,16 @@ TEST_F(ReplayReportTest, ReportRendersInChromiumWithTablesAndPlots) {
   EXPECT_GE(images, 8u) << out;
   EXPECT_TRUE(fs::exists(results_ / "plots" / "success_rate.png"));
   EXPECT_TRUE(fs::exists(results_ / "plots" / "trajectory_climb__0.png"));
+  // The one failure group's representative (climb#0) has its replay inline, as an MP4.
+  size_t videos = 0;
+  for (size_t p = text.find("<video"); p != std::string::npos; p = text.find("<video", p + 1)) {
+    ++videos;
+  }
+  EXPECT_EQ(videos, 1u);
+  EXPECT_NE(text.find("src=\"data:video/mp4;base64,"), std::string::npos);
+  EXPECT_NE(text.find("Replay of climb#0, one of 1: out of time"), std::string::npos);
+  EXPECT_NE(out.find("1 videos"), std::string::npos) << out;
+  EXPECT_GT(fs::file_size(results_ / "plots" / "videos" / "climb__0.mp4"), 1000u);
 
   if (!fs::exists(kChromium)) {
     if (in_ci()) FAIL() << kChromium << " is missing; CI installs it (scripts/install-deps.sh)";
