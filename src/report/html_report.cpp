@@ -551,8 +551,10 @@ ReportStats write_report(const ResultsFolder& results, const ReportOptions& opti
   if (failures.empty()) h << "<p class=\"ok\">Every trial succeeded.</p>\n";
   if (!clusters.empty()) {
     h << "<h3>By mechanism</h3>\n<p>Failed trials with the same signature: how they ended, which "
-         "way the robot tilted, what touched in the last second, the controller's mode and the "
-         "flippers more than 15° short of their targets. One of each group is shown first below."
+         "way the robot tilted, what touched in the last second and which terrain feature it "
+         "touched (an edge, a rubble piece), the controller's mode and the flippers more than "
+         "15° short of their targets. One of each group is shown first below, the largest "
+         "groups' with a replay video."
          "</p>\n<table><tr><th class=\"l\">mechanism</th><th>trials</th><th>share</th>"
          "<th class=\"l\">scenarios</th><th class=\"l\">look at</th></tr>\n";
     for (const analysis::FailureCluster& c : clusters) {
