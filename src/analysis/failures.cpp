@@ -140,8 +140,9 @@ std::string outcome_words(const std::string& outcome) {
 }  // namespace
 
 std::string FailureSignature::description() const {
-  if (outcome == "error") return "error: " + error_kind;
-  std::string text = outcome_words(outcome);
+  const std::string who = controller.empty() ? "" : controller + ": ";
+  if (outcome == "error") return who + "error: " + error_kind;
+  std::string text = who + outcome_words(outcome);
   if (tilt != "?") {
     if (tilt == "level") {
       text += outcome == "tipped_over" ? "" : ", level";
@@ -169,6 +170,7 @@ json FailureSignature::to_json() const {
   json j = {{"outcome", outcome}, {"tilt", tilt}, {"resting_on", resting_on},
             {"terrain", terrain}, {"mode", mode}, {"flippers_short", flippers_short}};
   if (outcome == "error") j["error_kind"] = error_kind;
+  if (!controller.empty()) j["controller"] = controller;
   return j;
 }
 
@@ -177,6 +179,11 @@ std::optional<FailureSignature> failure_signature(const json& record) {
   if (outcome == "success") return std::nullopt;
   FailureSignature s;
   s.outcome = outcome.empty() ? "?" : outcome;
+  if (record.contains("parameters") && record["parameters"].is_object() &&
+      record["parameters"].contains("controller") &&
+      record["parameters"]["controller"].is_string()) {
+    s.controller = record["parameters"]["controller"].get<std::string>();
+  }
   if (s.outcome == "error") {
     s.error_kind = error_kind(record.value("message", ""));
     return s;

@@ -15,6 +15,9 @@ namespace crawlbench::analysis {
 
 /// What went wrong in one failed trial, as a few discrete features.
 struct FailureSignature {
+  /// The controller when the scenario sweeps or draws it (the record's parameters.controller),
+  /// else "": trials of different controllers never share a group.
+  std::string controller;
   std::string outcome;  ///< tipped_over, stuck, timeout, out_of_bounds, error
   /// At the end: "backwards" (nose up), "forwards", "onto its left", "onto its right", or
   /// "level" when both |roll| and |pitch| are below kLevelTilt_deg; "?" without an end state.
@@ -47,10 +50,10 @@ inline constexpr double kLagDeg = 15.0;
 /// The signature of a record whose outcome is not success (nullopt for a success).
 std::optional<FailureSignature> failure_signature(const nlohmann::json& record);
 
-/// Failed trials that failed the same way: the same outcome, tilt direction, mode (and error
-/// kind). What touched and which flippers were short vary more from trial to trial (the side
-/// plate that catches, the flipper that lags); they are counted within the group and named in
-/// its description when most of its trials share them.
+/// Failed trials that failed the same way: the same controller (where swept), outcome, tilt
+/// direction, mode (and error kind). What touched and which flippers were short vary more from
+/// trial to trial (the side plate that catches, the flipper that lags); they are counted within the
+/// group and named in its description when most of its trials share them.
 struct FailureCluster {
   FailureSignature signature;  ///< the group's outcome, tilt, mode, error kind; the details
                                ///< are the most common values of its members

@@ -117,6 +117,24 @@ TEST(FailureClusters, ATerrainFeatureMostMembersShareIsNamed) {
   EXPECT_EQ(failure_clusters_json(clusters)[0]["terrain"]["faces"], 1);
 }
 
+TEST(FailureClusters, ControllersASuiteSweepsNeverShareAGroup) {
+  // rubble.yaml's scenarios sweep the controller (a grid): each gets its own groups, named.
+  std::vector<json> records = {failed("heavy#0", "stuck", 1.0, 0, 0, {"main_belt"}),
+                               failed("heavy#1", "stuck", 1.1, 0, 0, {"main_belt"}),
+                               failed("heavy#2", "stuck", 1.2, 0, 0, {"main_belt"})};
+  records[0]["parameters"] = {{"controller", "fixed"}};
+  records[1]["parameters"] = {{"controller", "imu_leveling"}};
+  records[2]["parameters"] = {{"controller", "fixed"}};
+  std::vector<const json*> pointers;
+  for (const json& r : records) pointers.push_back(&r);
+  const std::vector<FailureCluster> clusters = cluster_failures(pointers);
+  ASSERT_EQ(clusters.size(), 2u);
+  EXPECT_EQ(clusters[0].members.size(), 2u);
+  EXPECT_EQ(clusters[0].mechanism(), "fixed: stuck, level, in traversing mode");
+  EXPECT_EQ(clusters[1].mechanism(), "imu_leveling: stuck, level, in traversing mode");
+  EXPECT_EQ(failure_clusters_json(clusters)[1]["signature"]["controller"], "imu_leveling");
+}
+
 TEST(FailureClusters, TheSameSignatureIsOneGroupTheLargestFirst) {
   std::vector<json> records = {
       failed("step#0", "tipped_over", 1.30, 0.0, -1.4, {"hull"}),
