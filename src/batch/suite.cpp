@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/files.hpp"
 #include "core/rng.hpp"
 #include "core/text.hpp"
 
@@ -63,8 +64,32 @@ YAML::Node with_absolute_files(const YAML::Node& terrain, const fs::path& dir) {
   return out;
 }
 
+/// A copy of a `robot:` block (a path, or a map with `file:`) written in a file of `dir` whose
+/// relative robot file is found from `dir` (as the runner looks: `dir`, its ancestors, the
+/// installed data), with that file's absolute path: a suite that includes the block from
+/// another folder then loads the robot its author meant. A file not found there is left as
+/// written (the runner looks again from the suite's folder and names it if it fails).
+YAML::Node with_robot_found_from(const YAML::Node& robot, const fs::path& dir) {
+  const auto found = [&dir](const YAML::Node& value) -> YAML::Node {
+    if (!value.IsScalar() || value.Scalar().empty() || fs::path(value.Scalar()).is_absolute()) {
+      return value;
+    }
+    try {
+      return YAML::Node(
+          fs::absolute(core::resolve_data_path(value.Scalar(), dir)).lexically_normal().string());
+    } catch (const core::FileError&) {
+      return value;
+    }
+  };
+  if (robot.IsScalar()) return found(robot);
+  YAML::Node out = deep_copy(robot);
+  if (out.IsMap() && out["file"]) out["file"] = found(out["file"]);
+  return out;
+}
+
 struct Reader {
   SuiteReadOptions options;
+  fs::path suite_dir;  ///< the folder of the suite file read (not of its includes)
   std::shared_ptr<core::Diagnostics> sink = std::make_shared<core::Diagnostics>();
   std::vector<std::string> include_stack;
   std::map<std::string, core::SourceLocation> scenario_where;
@@ -259,7 +284,9 @@ struct Reader {
       if (key == "include" || key == "kind" || key == "scenarios") continue;
       record_locations(entry.second, key, file, suite_keys);
       own[key] = key == "terrain" && entry.second.IsMap() ? with_absolute_files(entry.second, base)
-                                                          : entry.second;
+                 : key == "robot" && fs::weakly_canonical(base) != suite_dir
+                     ? with_robot_found_from(entry.second, base)
+                     : entry.second;
     }
     YAML::Node scenarios(YAML::NodeType::Sequence);
     for (const core::ConfigNode& s : root.child("scenarios").elements()) {
@@ -468,6 +495,7 @@ SuiteSpec read_from_document(core::ConfigDocument& document, const SuiteReadOpti
   reader.sink = document.shared_diagnostics();
   if (!document.parsed()) throw core::ConfigError(*reader.sink);
   reader.include_stack.push_back(fs::weakly_canonical(file).string());
+  reader.suite_dir = fs::weakly_canonical(base);
   const YAML::Node merged = reader.load(document.root(), base);
   document.check_unknown_keys();
   if (!reader.sink->empty()) throw core::ConfigError(*reader.sink);

@@ -135,6 +135,39 @@ scenarios:
   EXPECT_FALSE(other["v_mps"]) << "another type: the suite's keys do not leak in";
 }
 
+TEST_F(SuiteFiles, ARobotNamedInAnIncludeFromAnotherFolderIsTheOneBesideThatInclude) {
+  fs::create_directories(dir_ / "common");
+  fs::create_directories(dir_ / "study");
+  write("common/robot.yaml", "kind: robot\n");
+  write("common/defaults.yaml",
+        std::string(kDefaults).replace(std::string(kDefaults).find("robot: {mass_kg: 47}"),
+                                       std::string("robot: {mass_kg: 47}").size(),
+                                       "robot: robot.yaml"));
+  const fs::path suite = write("study/main.yaml", R"(name: demo
+include: ../common/defaults.yaml
+scenarios:
+  - {name: a, terrain: {type: flat}, trials: 1}
+)");
+  const SuiteSpec s = read_suite_file(suite);
+  const YAML::Node robot = make_trial(s, expand_trials(s, {})[0]).resolved["robot"];
+  EXPECT_EQ(fs::path(robot.as<std::string>()),
+            fs::weakly_canonical(dir_ / "common" / "robot.yaml"));
+  // Written in the suite's own folder, a relative robot path stays as written (the runner
+  // resolves it from there, ancestors included), so suites keep their hashes.
+  write("study/defaults.yaml",
+        std::string(kDefaults).replace(std::string(kDefaults).find("robot: {mass_kg: 47}"),
+                                       std::string("robot: {mass_kg: 47}").size(),
+                                       "robot: assets/crawler/robot.yaml"));
+  const fs::path local = write("study/local.yaml", R"(name: demo
+include: defaults.yaml
+scenarios:
+  - {name: a, terrain: {type: flat}, trials: 1}
+)");
+  const SuiteSpec l = read_suite_file(local);
+  EXPECT_EQ(make_trial(l, expand_trials(l, {})[0]).resolved["robot"].as<std::string>(),
+            "assets/crawler/robot.yaml");
+}
+
 TEST_F(SuiteFiles, TerrainFilesResolveInTheFolderOfTheFileThatNamesThem) {
   // A relative `file:` means the same from any working directory: in the suite's folder for an
   // inline terrain (plain or drawn), in the terrain file's folder for a named one.
