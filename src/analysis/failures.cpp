@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "core/frames.hpp"
 #include "core/robot_part.hpp"
@@ -33,30 +34,26 @@ std::string tilt_of(const json& end) {
   return *roll > 0 ? "onto its right" : "onto its left";
 }
 
+// The group of parts a recent contact's part name belongs to, as resting_on() names them.
+std::string part_group(const std::string& part) {
+  if (part == "hull" || part == "sensor") return "chassis";
+  if (part.rfind("flipper_side", 0) == 0) return "flipper side plates";
+  if (part == "main_belt" || part.rfind("flipper_belt", 0) == 0) return "belts only";
+  return "";
+}
+
 std::string resting_on(const json& end) {
   if (!end.is_object() || !end.contains("recent_contacts") || !end["recent_contacts"].is_array()) {
     return "?";
   }
-  bool chassis = false, side = false, belts = false;
+  std::set<std::string> groups;
   for (const json& part : end["recent_contacts"]) {
-    if (!part.is_string()) continue;
-    const std::string name = part.get<std::string>();
-    if (name == "hull" || name == "sensor") chassis = true;
-    if (name.rfind("flipper_side", 0) == 0) side = true;
-    if (name == "main_belt" || name.rfind("flipper_belt", 0) == 0) belts = true;
+    if (part.is_string()) groups.insert(part_group(part.get<std::string>()));
   }
-  if (chassis) return "chassis";
-  if (side) return "flipper side plates";
-  if (belts) return "belts only";
+  for (const char* group : {"chassis", "flipper side plates", "belts only"}) {
+    if (groups.count(group)) return group;
+  }
   return "nothing";
-}
-
-// The parts whose contacts resting_on() names: the chassis (hull, sensor), else the side plates,
-// else the belts.
-bool in_resting_group(const std::string& resting, const std::string& part) {
-  if (resting == "chassis") return part == "hull" || part == "sensor";
-  if (resting == "flipper side plates") return part.rfind("flipper_side", 0) == 0;
-  return part == "main_belt" || part.rfind("flipper_belt", 0) == 0;
 }
 
 // What of the terrain the parts resting_on() names touched, the most particular feature first: a
@@ -66,21 +63,22 @@ std::string terrain_under(const json& end, const std::string& resting) {
   if (!end.is_object() || !end.contains("recent_terrain") || !end["recent_terrain"].is_object()) {
     return "?";
   }
-  std::array<bool, 4> touched{};  // core::TerrainFeature's order
+  std::set<std::string> touched;
   for (const auto& [part, features] : end["recent_terrain"].items()) {
-    if (!in_resting_group(resting, part) || !features.is_array()) continue;
+    if (part_group(part) != resting || !features.is_array()) continue;
     for (const json& f : features) {
-      for (size_t k = 0; k < touched.size(); ++k) {
-        touched[k] = touched[k] ||
-                     (f.is_string() && f.get<std::string>() ==
-                                           core::to_string(static_cast<core::TerrainFeature>(k)));
-      }
+      if (f.is_string()) touched.insert(f.get<std::string>());
     }
   }
-  if (touched[static_cast<size_t>(core::TerrainFeature::kLoosePiece)]) return "loose piece";
-  if (touched[static_cast<size_t>(core::TerrainFeature::kPiece)]) return "rubble piece";
-  if (touched[static_cast<size_t>(core::TerrainFeature::kEdge)]) return "edge";
-  if (touched[static_cast<size_t>(core::TerrainFeature::kFace)]) return "faces";
+  using core::TerrainFeature;
+  const std::pair<TerrainFeature, const char*> kMostParticularFirst[] = {
+      {TerrainFeature::kLoosePiece, "loose piece"},
+      {TerrainFeature::kPiece, "rubble piece"},
+      {TerrainFeature::kEdge, "edge"},
+      {TerrainFeature::kFace, "faces"}};
+  for (const auto& [feature, name] : kMostParticularFirst) {
+    if (touched.count(core::to_string(feature))) return name;
+  }
   return "?";
 }
 

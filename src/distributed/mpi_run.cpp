@@ -104,8 +104,7 @@ class QueueLog {
 /// What rank 0 knows of one rank.
 struct RankState {
   std::map<std::string, TrialRef> in_flight;  ///< by trial id
-  bool told_no_more = false;
-  bool finished = false;  ///< said bye or failed; sends nothing more
+  bool finished = false;                      ///< said bye or failed; sends nothing more
   uint64_t trials = 0;
 };
 
@@ -309,7 +308,6 @@ class WorkQueue {
   }
 
   void assign(int rank, const std::vector<TrialRef>& refs) {
-    if (refs.empty()) ranks_[static_cast<size_t>(rank)].told_no_more = true;
     send_text(encode_assignment(refs), rank, kTagAssign);
   }
 
