@@ -88,7 +88,10 @@ TEST(ConvergenceStudy, DtVersusHalfDt) {
               "spin_yaw", "ramp_x", "ramp_z", "ramp_pit", "step_t", "force_N", "contacts",
               "chassis_s");
   std::vector<std::pair<double, Metrics>> rows;
-  for (double dt : {1.0 / 240, 1.0 / 500, 1.0 / 1000, 1.0 / 2000}) {
+  // Every dt samples robot.yaml's 100 Hz flipper PD a whole number of steps (World refuses
+  // a PD rate the physics rate does not divide): 1/200 s is the coarsest such rate near the
+  // 1/240 s common in games.
+  for (double dt : {1.0 / 200, 1.0 / 500, 1.0 / 1000, 1.0 / 2000}) {
     Metrics m = measure(dt);
     rows.emplace_back(dt, m);
     std::printf("1/%-6.0f %-9.4f %-9.4f %-9.4f %-9.4f %-9.4f %-9.4f %-8.3f %-8.1f %-8.2f %-8.3f\n",
