@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace crawlbench::sensors {
@@ -150,10 +151,15 @@ core::PointCloud AccumulatedLidarMapSource::update(const MapSourceInput& input, 
     stored.points_O.reserve(scan.points_R.size());
     stored.time_s.reserve(scan.points_R.size());
     const double crop2 = config_.crop_radius_m * config_.crop_radius_m;
+    // The points of one firing share a time: interpolate once per firing, not per point.
+    Pose X_OR_t = X_OR_;
+    double pose_time_s = std::numeric_limits<double>::quiet_NaN();
     for (size_t i = 0; i < scan.points_R.size(); ++i) {
       if (scan.points_R[i].head<2>().squaredNorm() > crop2) continue;
-      const Pose X_OR_t =
-          rolling ? interpolate_pose(X_OR_start, X_OR_, scan.time_s[i] / period) : X_OR_;
+      if (rolling && !(scan.time_s[i] == pose_time_s)) {
+        pose_time_s = scan.time_s[i];
+        X_OR_t = interpolate_pose(X_OR_start, X_OR_, pose_time_s / period);
+      }
       stored.points_O.push_back(X_OR_t * scan.points_R[i]);
       stored.time_s.push_back(start + scan.time_s[i]);
     }
@@ -173,18 +179,17 @@ core::PointCloud AccumulatedLidarMapSource::update(const MapSourceInput& input, 
   if (config_.voxel_size_m > 0.0) {
     // Voxels older than the horizon are skipped here and dropped when the next scan is stored.
     double oldest = input.time_s;
-    for (const VoxelTable::Slot& slot : voxels_.slots()) {
-      if (slot.key != 0 && slot.time_s >= expiry_s) oldest = std::min(oldest, slot.time_s);
-    }
     cloud.points_R.reserve(voxels_.size());
     cloud.time_s.reserve(voxels_.size());
-    for (const VoxelTable::Slot& slot : voxels_.slots()) {
-      if (slot.key == 0 || slot.time_s < expiry_s) continue;
-      const Vec3 p_R = X_RO * slot.p_O;
+    for (const VoxelTable::Entry& voxel : voxels_.entries()) {
+      if (voxel.time_s < expiry_s) continue;
+      oldest = std::min(oldest, voxel.time_s);
+      const Vec3 p_R = X_RO * voxel.p_O;
       if (p_R.head<2>().squaredNorm() > crop2) continue;
       cloud.points_R.push_back(p_R);
-      cloud.time_s.push_back(slot.time_s - oldest);
+      cloud.time_s.push_back(voxel.time_s);
     }
+    for (double& t : cloud.time_s) t -= oldest;
     return cloud;
   }
   // Forget scans whose newest point is older than the horizon.
@@ -230,57 +235,66 @@ void AccumulatedLidarMapSource::store(StoredScan scan) {
 // ---- voxel table ---------------------------------------------------------------------------
 
 namespace {
-size_t slot_of(uint64_t key, int log2_capacity) {
+size_t home_slot(uint64_t key, int log2_capacity) {
   return static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - log2_capacity));
 }
 }  // namespace
 
-void VoxelTable::place(std::vector<Slot>& table, const Slot& slot) const {
-  const size_t mask = table.size() - 1;
-  for (size_t i = slot_of(slot.key, log2_capacity_);; i = (i + 1) & mask) {
-    if (table[i].key == 0 || table[i].key == slot.key) {
-      table[i] = slot;
-      return;
-    }
+size_t VoxelTable::find(uint64_t key) const {
+  const size_t mask = index_.size() - 1;
+  size_t i = home_slot(key, log2_capacity_);
+  while (index_[i].key != 0 && index_[i].key != key) i = (i + 1) & mask;
+  return i;
+}
+
+void VoxelTable::grow() {
+  log2_capacity_ = std::max(16, log2_capacity_ + 1);
+  index_.assign(size_t{1} << log2_capacity_, Slot{});
+  for (size_t e = 0; e < entries_.size(); ++e) {
+    index_[find(entries_[e].key)] = Slot{entries_[e].key, static_cast<uint32_t>(e)};
   }
 }
 
 void VoxelTable::insert(uint64_t key, const core::Vec3& p_O, double time_s) {
-  if (2 * (live_ + 1) > slots_.size()) {  // keep the load under 1/2: grow and rehash
-    log2_capacity_ = std::max(16, log2_capacity_ + 1);
-    spare_.assign(size_t{1} << log2_capacity_, Slot{});
-    for (const Slot& s : slots_) {
-      if (s.key != 0) place(spare_, s);
-    }
-    slots_.swap(spare_);
+  if (2 * (entries_.size() + 1) > index_.size()) grow();  // keep the load under 1/2
+  Slot& slot = index_[find(key)];
+  if (slot.key == key) {
+    entries_[slot.entry].p_O = p_O;
+    entries_[slot.entry].time_s = time_s;
+    return;
   }
-  const size_t mask = slots_.size() - 1;
-  for (size_t i = slot_of(key, log2_capacity_);; i = (i + 1) & mask) {
-    if (slots_[i].key == key) {
-      slots_[i].p_O = p_O;
-      slots_[i].time_s = time_s;
-      return;
-    }
-    if (slots_[i].key == 0) {
-      slots_[i] = Slot{key, p_O, time_s};
-      ++live_;
-      return;
+  slot = Slot{key, static_cast<uint32_t>(entries_.size())};
+  entries_.push_back(Entry{key, p_O, time_s});
+}
+
+void VoxelTable::erase_slot(size_t hole) {
+  // Backward-shift deletion: a later slot of the chain moves into the hole when the hole lies
+  // on its probe path (between its home slot and itself), so every chain stays unbroken.
+  const size_t mask = index_.size() - 1;
+  for (size_t j = (hole + 1) & mask; index_[j].key != 0; j = (j + 1) & mask) {
+    const size_t home = home_slot(index_[j].key, log2_capacity_);
+    if (((j - home) & mask) >= ((j - hole) & mask)) {
+      index_[hole] = index_[j];
+      hole = j;
     }
   }
+  index_[hole] = Slot{};
 }
 
 void VoxelTable::expire(double expiry_s) {
-  if (slots_.empty()) return;
-  // Linear probing cannot simply empty a slot (it would cut probe chains): rebuild instead.
-  spare_.assign(slots_.size(), Slot{});
-  live_ = 0;
-  for (const Slot& s : slots_) {
-    if (s.key != 0 && s.time_s >= expiry_s) {
-      place(spare_, s);
-      ++live_;
+  size_t e = 0;
+  while (e < entries_.size()) {
+    if (entries_[e].time_s >= expiry_s) {
+      ++e;
+      continue;
     }
+    erase_slot(find(entries_[e].key));
+    if (e + 1 < entries_.size()) {
+      entries_[e] = entries_.back();
+      index_[find(entries_[e].key)].entry = static_cast<uint32_t>(e);
+    }
+    entries_.pop_back();  // entry e is now the moved one, checked next
   }
-  slots_.swap(spare_);
 }
 
 std::unique_ptr<MapSource> make_map_source(const MapSourceConfig& config, const Lidar& lidar,

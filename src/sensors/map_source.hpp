@@ -122,26 +122,37 @@ class LidarMapSource final : public MapSource {
   core::PointCloud cloud_;
 };
 
-/// Voxels of lidar_accumulated: an open-addressing hash table (linear probing) from a voxel's
-/// index to the newest point in it, in frame O. Expiry rebuilds the table from the survivors.
+/// Voxels of lidar_accumulated: the newest point of each voxel, stored densely (`entries()`)
+/// with an open-addressing index (linear probing) from a voxel's key to its entry. A scan
+/// re-observes most voxels, so inserting mostly overwrites in place; expiry removes the few
+/// stale entries where they stand (the last entry fills each hole, the index deletes by backward
+/// shift) instead of rebuilding the table, and readers walk only live entries.
 class VoxelTable {
  public:
-  struct Slot {
-    uint64_t key = 0;  ///< 0: empty; otherwise the packed voxel index with bit 63 set
+  struct Entry {
+    uint64_t key = 0;  ///< the packed voxel index; never 0 (callers set bit 63)
     core::Vec3 p_O = core::Vec3::Zero();
     double time_s = 0.0;  ///< absolute, s
   };
-  /// Stores the point as its voxel's newest.
+  /// Stores the point as its voxel's newest. key != 0.
   void insert(uint64_t key, const core::Vec3& p_O, double time_s);
   /// Drops the points older than expiry_s.
   void expire(double expiry_s);
-  const std::vector<Slot>& slots() const { return slots_; }
-  size_t size() const { return live_; }
+  /// The live voxels, in an order fixed by the sequence of inserts and expiries.
+  const std::vector<Entry>& entries() const { return entries_; }
+  size_t size() const { return entries_.size(); }
 
  private:
-  void place(std::vector<Slot>& table, const Slot& slot) const;
-  std::vector<Slot> slots_, spare_;
-  size_t live_ = 0;
+  struct Slot {
+    uint64_t key = 0;  ///< 0: empty
+    uint32_t entry = 0;
+  };
+  /// The slot holding key, or the empty slot that ends its probe chain.
+  size_t find(uint64_t key) const;
+  void grow();
+  void erase_slot(size_t slot);
+  std::vector<Entry> entries_;
+  std::vector<Slot> index_;
   int log2_capacity_ = 0;
 };
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include "sensors/catalog.hpp"
 #include "test_scenes.hpp"
@@ -164,16 +165,49 @@ TEST(VoxelTable, NewestPointWinsGrowsAndExpires) {
   EXPECT_EQ(table.size(), 100001u);
   table.expire(3.0 + 50000);
   EXPECT_EQ(table.size(), 50000u);
-  size_t live = 0;
-  for (const auto& slot : table.slots()) {
-    if (slot.key == 0) continue;
-    ++live;
-    ASSERT_GE(slot.time_s, 3.0 + 50000);
-    ASSERT_EQ(slot.p_O.z(), slot.time_s - 3.0);  // each key kept its own point
+  for (const auto& voxel : table.entries()) {
+    ASSERT_GE(voxel.time_s, 3.0 + 50000);
+    ASSERT_EQ(voxel.p_O.z(), voxel.time_s - 3.0);  // each key kept its own point
+    ASSERT_EQ(voxel.key, kSet | static_cast<uint64_t>(1000 + voxel.p_O.z()));
   }
-  EXPECT_EQ(live, 50000u);
-  table.insert(kSet | 5, Vec3(3, 0, 0), 1e9);  // re-inserting after a rebuild still finds room
+  table.insert(kSet | 5, Vec3(3, 0, 0), 1e9);  // re-inserting after expiry still finds room
   EXPECT_EQ(table.size(), 50001u);
+}
+
+TEST(VoxelTable, AgreesWithAMapOverInsertsAndExpiriesThatCollide) {
+  // Keys drawn from a small range so probe chains are long and expiries cut into them: every
+  // key must stay findable after the backward-shift deletions and the moves that fill holes.
+  VoxelTable table;
+  std::map<uint64_t, std::pair<double, double>> reference;  // key -> (x, time)
+  core::Rng rng(7);
+  const uint64_t kSet = uint64_t{1} << 63;
+  double t = 0.0;
+  for (int round = 0; round < 60; ++round) {
+    for (int i = 0; i < 3000; ++i) {
+      const uint64_t key = kSet | static_cast<uint64_t>(rng.uniform(0.0, 40000.0));
+      const double x = rng.uniform(-1.0, 1.0);
+      table.insert(key, Vec3(x, 0, 0), t);
+      reference[key] = {x, t};
+      t += 1e-3;
+    }
+    const double expiry = t - rng.uniform(0.5, 6.0);
+    table.expire(expiry);
+    for (auto it = reference.begin(); it != reference.end();) {
+      it = it->second.second < expiry ? reference.erase(it) : std::next(it);
+    }
+    ASSERT_EQ(table.size(), reference.size()) << "round " << round;
+    for (const auto& voxel : table.entries()) {
+      const auto it = reference.find(voxel.key);
+      ASSERT_NE(it, reference.end()) << "round " << round;
+      ASSERT_EQ(voxel.p_O.x(), it->second.first);
+      ASSERT_EQ(voxel.time_s, it->second.second);
+    }
+    // Re-inserting each live key overwrites it rather than adding a second entry.
+    const size_t before = table.size();
+    for (const auto& [key, value] : reference) table.insert(key, Vec3(value.first, 0, 0), t);
+    ASSERT_EQ(table.size(), before) << "round " << round;
+    for (auto& [key, value] : reference) value.second = t;
+  }
 }
 
 TEST(AccumulatedLidarMapSource, CropsToItsRadius) {
