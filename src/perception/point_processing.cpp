@@ -1,7 +1,6 @@
 #include "perception/point_processing.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -117,14 +116,16 @@ LayerData dilated_elevation(const GridGeometry& geometry, const std::vector<core
   // A maximum is exact, so the map is the same to the last bit (tests/perception:
   // DilatedElevation.SameToTheLastBitAsWritingEveryCell), at a third of the writes.
   std::vector<LayerData> run_starts(static_cast<size_t>(n_y) + 1);  // by run length
-  // The index span of one cylinder is at most 2·(r_p + α/2)/α + 1 cells (+1 for the slack).
-  std::vector<double> column_z(static_cast<size_t>(2 * std::ceil((r + half_cell) / a) + 3));
   auto reaches_row = [&](const core::Vec3& m, int j) {
     // y: the cylinder spans [m_y − w_f/2, m_y + w_f/2]; it reaches the footprint when the
     // distance from m_y to it is at most w_f/2.
     return !(std::max(0.0, std::abs(geometry.cell_y(j) - m.y()) - half_cell) > half_w);
   };
-  for (const core::Vec3& m : points_B) {
+  // voxelize() leaves each voxel column's points in ascending z: walking backwards meets the
+  // highest first, and a lower point can then often be skipped cell by cell without its square
+  // root (below).
+  for (auto it = points_B.rbegin(); it != points_B.rend(); ++it) {
+    const core::Vec3& m = *it;
     // The cells whose footprint comes within r_p (x) and w_f/2 (y) of the point, with a slack
     // of 1e-9 cells; the exact test of each row and column follows.
     const int i_lo =
@@ -140,17 +141,20 @@ LayerData dilated_elevation(const GridGeometry& geometry, const std::vector<core
     while (j_hi >= j_lo && !reaches_row(m, j_hi)) --j_hi;
     if (i_lo > i_hi || j_lo > j_hi) continue;
     const int n_i = i_hi - i_lo + 1;
-    assert(n_i <= static_cast<int>(column_z.size()));
-    for (int di = 0; di < n_i; ++di) {
-      const double dx = std::max(0.0, std::abs(geometry.cell_x(i_lo + di) - m.x()) - half_cell);
-      // Upper half of the circle r_p(cos θ, sin θ) in the x–z plane (Eq. 1); −∞: not reached.
-      column_z[di] = dx > r ? kUnreached : m.z() + std::sqrt(r2 - dx * dx);
-    }
     LayerData& starts = run_starts[static_cast<size_t>(j_hi - j_lo + 1)];
     if (starts.size() == 0) starts = LayerData::Constant(n_x, n_y, kUnreached);
     double* start_column = &starts(i_lo, j_lo);  // column-major: i runs contiguously
+    // No cell gets more than m_z + r_p (sqrt is monotone and sqrt(r_p²) is r_p in IEEE
+    // arithmetic, and so is the rounded sum), so a cell already that high keeps its value.
+    const double top = m.z() + r;
     for (int di = 0; di < n_i; ++di) {
-      if (column_z[di] > start_column[di]) start_column[di] = column_z[di];
+      if (!(top > start_column[di])) continue;
+      const double dx = std::max(0.0, std::abs(geometry.cell_x(i_lo + di) - m.x()) - half_cell);
+      // Upper half of the circle r_p(cos θ, sin θ) in the x–z plane (Eq. 1); not reached
+      // beyond it.
+      if (dx > r) continue;
+      const double z = m.z() + std::sqrt(r2 - dx * dx);
+      if (z > start_column[di]) start_column[di] = z;
     }
   }
   LayerData h = LayerData::Constant(n_x, n_y, kUnreached);

@@ -158,6 +158,12 @@ TEST(DilatedElevation, SameToTheLastBitAsWritingEveryCell) {
       points.emplace_back(a * (std::round(rng.uniform(-10, 10)) + 0.5),
                           a * (std::round(rng.uniform(-10, 10)) + 0.5), rng.uniform(-0.3, 0.5));
     }
+    // Columns of points in ascending z, as voxelize() leaves a riser: the walk meets the top
+    // one first and skips cells the lower ones cannot raise.
+    for (int k = 0; k < 300; ++k) {
+      const double x = rng.uniform(-half_x, half_x), y = rng.uniform(-half_y, half_y);
+      for (int level = 0; level < 6; ++level) points.emplace_back(x, y, -0.3 + 0.02 * level);
+    }
     const LayerData fast = dilated_elevation(c.geometry, points, c.shape);
     const LayerData reference = dilated_elevation_cell_by_cell(c.geometry, points, c.shape);
     ASSERT_EQ(fast.rows(), reference.rows());
