@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "climb_script.hpp"
 
@@ -13,12 +14,15 @@ namespace {
 
 using testing::crawler;
 
+constexpr int kSpinStarts = 32;  // the mean's standard error is then about 0.003 rad
+
 /// The quantities the metrics use, from a set of manoeuvres at one dt.
 struct Metrics {
   core::Vec3 flat_p;  // pose after 5 s at 0.2 m/s
   double flat_yaw = 0;
-  double spin_yaw = 0;  // yaw after 3 s at omega 0.5
-  core::Vec3 ramp_p;    // after 10 s toward a 25 deg ramp
+  double spin_yaw = 0;     // mean yaw after 3 s at omega 0.5, over kSpinStarts starts
+  double spin_yaw_sd = 0;  // its spread from one start to the next
+  core::Vec3 ramp_p;       // after 10 s toward a 25 deg ramp
   double ramp_pitch = 0;
   double step_time = 0;  // when the scripted 0.20 m climb completes
   double step_max_pitch = 0;
@@ -50,10 +54,22 @@ Metrics measure(double dt) {
     m.flat_contacts = count / static_cast<double>(n);
   }
   {
-    World w(crawler(), testing::flat(), config, testing::start_pose());
-    w.set_velocity_command(0.0, 0.5);
-    w.advance(3.0);
-    m.spin_yaw = testing::yaw_of(w.X_WR());
+    // One spin's yaw moves by up to 0.02 rad when its start moves by 1 mm and 0.01 rad (which
+    // of each piece's contact points the manifolds keep changes the skid friction's lever
+    // arms): a single spin cannot tell dt apart from chance. Compare the mean over perturbed
+    // starts instead.
+    std::vector<double> yaws;
+    for (int k = 0; k < kSpinStarts; ++k) {
+      World w(crawler(), testing::flat(), config, testing::start_pose(0.001 * k, 0, 0.01 * k));
+      w.set_velocity_command(0.0, 0.5);
+      w.advance(3.0);
+      yaws.push_back(testing::yaw_of(w.X_WR()) - 0.01 * k);
+    }
+    double sum = 0, sum2 = 0;
+    for (double y : yaws) sum += y;
+    m.spin_yaw = sum / kSpinStarts;
+    for (double y : yaws) sum2 += (y - m.spin_yaw) * (y - m.spin_yaw);
+    m.spin_yaw_sd = std::sqrt(sum2 / (kSpinStarts - 1));
   }
   {
     World w(crawler(), testing::ramp(core::deg_to_rad(25), 0.6, 0.5), config,
@@ -84,9 +100,9 @@ Metrics measure(double dt) {
 }
 
 TEST(ConvergenceStudy, DtVersusHalfDt) {
-  std::printf("%-8s %-9s %-9s %-9s %-9s %-9s %-9s %-8s %-8s %-8s %-8s\n", "dt", "flat_x", "flat_y",
-              "spin_yaw", "ramp_x", "ramp_z", "ramp_pit", "step_t", "force_N", "contacts",
-              "chassis_s");
+  std::printf("%-8s %-9s %-9s %-9s %-9s %-9s %-9s %-9s %-8s %-8s %-8s %-8s\n", "dt", "flat_x",
+              "flat_y", "spin_yaw", "spin_sd", "ramp_x", "ramp_z", "ramp_pit", "step_t", "force_N",
+              "contacts", "chassis_s");
   std::vector<std::pair<double, Metrics>> rows;
   // Every dt samples robot.yaml's 100 Hz flipper PD a whole number of steps (World refuses
   // a PD rate the physics rate does not divide): 1/200 s is the coarsest such rate near the
@@ -94,16 +110,14 @@ TEST(ConvergenceStudy, DtVersusHalfDt) {
   for (double dt : {1.0 / 200, 1.0 / 500, 1.0 / 1000, 1.0 / 2000}) {
     Metrics m = measure(dt);
     rows.emplace_back(dt, m);
-    std::printf("1/%-6.0f %-9.4f %-9.4f %-9.4f %-9.4f %-9.4f %-9.4f %-8.3f %-8.1f %-8.2f %-8.3f\n",
-                1 / dt, m.flat_p.x(), m.flat_p.y(), m.spin_yaw, m.ramp_p.x(), m.ramp_p.z(),
-                m.ramp_pitch, m.step_time, m.mean_normal_force, m.flat_contacts,
-                m.chassis_contact_s);
+    std::printf(
+        "1/%-6.0f %-9.4f %-9.4f %-9.4f %-9.4f %-9.4f %-9.4f %-9.4f %-8.3f %-8.1f %-8.2f %-8.3f\n",
+        1 / dt, m.flat_p.x(), m.flat_p.y(), m.spin_yaw, m.spin_yaw_sd, m.ramp_p.x(), m.ramp_p.z(),
+        m.ramp_pitch, m.step_time, m.mean_normal_force, m.flat_contacts, m.chassis_contact_s);
   }
   // Tolerances for the default dt (1/1000) against 1/2000: position 1 cm, yaw and pitch
-  // 0.01 rad (0.6 deg), climb time 0.1 s, mean normal force 1 %, chassis contact time 0.1 s.
-  // (Measured: 1/500 against 1/1000 meets all of them except the spin-in-place yaw, 0.5497
-  // against 0.5244 rad after 3 s: skid friction depends on which 4 points each hull piece's
-  // manifold keeps, and on solver convergence; hence the default 1/1000.)
+  // 0.01 rad (0.6 deg; for the spin, of the mean over its starts), climb time 0.1 s, mean
+  // normal force 1 %, chassis contact time 0.1 s.
   const Metrics& a = rows[2].second;
   const Metrics& b = rows[3].second;
   EXPECT_LT((a.flat_p - b.flat_p).norm(), 0.01);
