@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "sim/belt_contact.hpp"
 #include "sim/bullet_convert.hpp"
+#include "sim/hull_shape.hpp"
 
 namespace crawlbench::sim {
 
@@ -124,16 +125,9 @@ RobotBodies::RobotBodies(const robot::RobotModel& model, const core::Pose& X_WR,
           case robot::ShapeKind::kSphere:
             shape = std::make_unique<btSphereShape>(s.radius_m);
             break;
-          case robot::ShapeKind::kConvexMesh: {
-            auto hull = std::make_unique<btConvexHullShape>();
-            for (const auto& p : s.hull_points_S) hull->addPoint(to_bt(p), false);
-            hull->recalcLocalAabb();
-            hull->optimizeConvexHull();
-            hull->initializePolyhedralFeatures();
-            hull->setMargin(collision_margin_m);
-            shape = std::move(hull);
+          case robot::ShapeKind::kConvexMesh:
+            shape = std::make_unique<ClimbingHullShape>(s.hull_points_S, collision_margin_m);
             break;
-          }
         }
         b.compound->addChildShape(to_bt(X_PL[i] * s.X_LS), shape.get());
         ChildInfo info;

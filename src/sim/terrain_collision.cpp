@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "sim/bullet_convert.hpp"
+#include "sim/hull_shape.hpp"
 
 namespace crawlbench::sim {
 namespace {
@@ -107,12 +108,8 @@ TerrainCollision::TerrainCollision(const terrain::TerrainMesh& terrain, double c
     core::Vec3 centroid = core::Vec3::Zero();
     for (const auto& p : points) centroid += p;
     centroid /= static_cast<double>(points.size());
-    auto hull = std::make_unique<btConvexHullShape>();
-    for (const auto& p : points) hull->addPoint(to_bt(p - centroid), false);
-    hull->recalcLocalAabb();
-    hull->optimizeConvexHull();
-    hull->initializePolyhedralFeatures();
-    hull->setMargin(collision_margin_m);
+    for (auto& p : points) p -= centroid;
+    auto hull = std::make_unique<ClimbingHullShape>(points, collision_margin_m);
     btRigidBody::btRigidBodyConstructionInfo sci(0.0, nullptr, hull.get());
     auto body = std::make_unique<btRigidBody>(sci);
     body->setWorldTransform(btTransform(btMatrix3x3::getIdentity(), to_bt(centroid)));
@@ -127,12 +124,10 @@ TerrainCollision::TerrainCollision(const terrain::TerrainMesh& terrain, double c
   for (size_t k = 0; k < terrain.loose_pieces.size(); ++k) {
     const auto& piece = terrain.loose_pieces[k];
     const core::Vec3 centroid = centre_of_mass(piece.vertices_P, piece.triangles);
-    auto hull = std::make_unique<btConvexHullShape>();
-    for (const auto& v : piece.vertices_P) hull->addPoint(to_bt(v - centroid), false);
-    hull->recalcLocalAabb();
-    hull->optimizeConvexHull();
-    hull->initializePolyhedralFeatures();
-    hull->setMargin(collision_margin_m);
+    std::vector<core::Vec3> points_Body;
+    points_Body.reserve(piece.vertices_P.size());
+    for (const auto& v : piece.vertices_P) points_Body.push_back(v - centroid);
+    auto hull = std::make_unique<ClimbingHullShape>(points_Body, collision_margin_m);
     btVector3 inertia;
     hull->calculateLocalInertia(piece.mass_kg, inertia);
     btRigidBody::btRigidBodyConstructionInfo pci(piece.mass_kg, nullptr, hull.get(), inertia);
