@@ -175,11 +175,68 @@ void DebrisHeights::set_poses(const std::vector<core::Pose>& X_WP) {
       piece.y1 = std::max(piece.y1, v.y());
     }
   }
+  // Cells of kDebrisCell_m over the finite boxes (a diverged piece's box is not finite; its
+  // facets could not match a query anyway).
+  constexpr double kDebrisCell_m = 0.25;
+  constexpr int kMaxCells = 1 << 20;
+  const auto finite = [](const Piece& p) {
+    return std::isfinite(p.x0) && std::isfinite(p.x1) && std::isfinite(p.y0) && std::isfinite(p.y1);
+  };
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  for (const Piece& p : pieces_) {
+    if (!finite(p)) continue;
+    x0 = std::min(x0, p.x0);
+    y0 = std::min(y0, p.y0);
+    x1 = std::max(x1, p.x1);
+    y1 = std::max(y1, p.y1);
+  }
+  grid_nx_ = grid_ny_ = 0;
+  cell_start_.assign(1, 0);
+  cell_pieces_.clear();
+  if (!(x0 <= x1 && y0 <= y1)) return;
+  double cell = kDebrisCell_m;
+  while (((x1 - x0) / cell + 1) * ((y1 - y0) / cell + 1) > kMaxCells) cell *= 2;
+  grid_x0_ = x0;
+  grid_y0_ = y0;
+  grid_cell_m_ = cell;
+  grid_nx_ = static_cast<int>((x1 - x0) / cell) + 1;
+  grid_ny_ = static_cast<int>((y1 - y0) / cell) + 1;
+  const auto index = [&](double v, double v0, int n) {
+    return std::clamp(static_cast<int>((v - v0) / cell), 0, n - 1);
+  };
+  cell_start_.assign(static_cast<size_t>(grid_nx_) * grid_ny_ + 1, 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    if (pass == 1) cell_pieces_.resize(cell_start_.back());
+    for (size_t k = 0; k < pieces_.size(); ++k) {
+      const Piece& p = pieces_[k];
+      if (!finite(p)) continue;
+      for (int iy = index(p.y0, y0, grid_ny_); iy <= index(p.y1, y0, grid_ny_); ++iy) {
+        for (int ix = index(p.x0, x0, grid_nx_); ix <= index(p.x1, x0, grid_nx_); ++ix) {
+          const size_t c = static_cast<size_t>(iy) * grid_nx_ + ix;
+          if (pass == 0) {
+            ++cell_start_[c + 1];
+          } else {
+            cell_pieces_[fill[c]++] = static_cast<uint32_t>(k);
+          }
+        }
+      }
+    }
+    if (pass == 0) {
+      for (size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+    }
+  }
 }
 
 double DebrisHeights::height_at(double x, double y) const {
   double best = -std::numeric_limits<double>::infinity();
-  for (const Piece& piece : pieces_) {
+  const double fx = (x - grid_x0_) / grid_cell_m_;
+  const double fy = (y - grid_y0_) / grid_cell_m_;
+  // Outside the grid no box reaches (x, y); the boxes' own test below stays exact.
+  if (!(fx >= 0 && fy >= 0 && fx < grid_nx_ && fy < grid_ny_)) return best;
+  const size_t cell = static_cast<size_t>(fy) * grid_nx_ + static_cast<size_t>(fx);
+  for (uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+    const Piece& piece = pieces_[cell_pieces_[k]];
     if (x < piece.x0 || x > piece.x1 || y < piece.y0 || y > piece.y1) continue;
     for (const auto& t : piece.triangles) {
       const core::Vec3& a = piece.vertices_W[t[0]];

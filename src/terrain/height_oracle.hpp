@@ -75,6 +75,12 @@ class DebrisHeights {
     double x0 = 0, x1 = -1, y0 = 0, y1 = -1;
   };
   std::vector<Piece> pieces_;
+  // A grid over the pieces' x-y boxes at the last set_poses(): the pieces whose box meets each
+  // cell, so a query tests only those (a rubble field has hundreds of pieces, and the oracle map
+  // asks for tens of thousands of heights per tick).
+  double grid_x0_ = 0.0, grid_y0_ = 0.0, grid_cell_m_ = 1.0;
+  int grid_nx_ = 0, grid_ny_ = 0;
+  std::vector<uint32_t> cell_start_, cell_pieces_;
 };
 
 }  // namespace crawlbench::terrain

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
+#include "core/rng.hpp"
 #include "mesh_checks.hpp"
 #include "terrain/mesh_builder.hpp"
 
@@ -101,6 +104,53 @@ TEST(DebrisHeights, SeesEachLoosePieceWhereItIsNow) {
   EXPECT_NEAR(debris.height_at(1.0, 0.54), 0.20, 1e-12);
   EXPECT_EQ(debris.height_at(1.0, 0.56), -std::numeric_limits<double>::infinity());
   EXPECT_EQ(debris.height_at(1.0, 0.0), -std::numeric_limits<double>::infinity());
+}
+
+TEST(DebrisHeights, ManyPiecesAnswerAsEachAloneWouldAfterTheyMove) {
+  // The grid that picks a query's candidate pieces must not lose one: the height over any
+  // point is the highest of what each piece alone reports there, the boxes' edges included.
+  core::Rng rng(5);
+  std::vector<LoosePiece> pieces;
+  for (int k = 0; k < 300; ++k) {
+    TerrainMesh box;
+    const double s = rng.uniform(0.02, 0.3);
+    add_box(box, Vec3(-s, -0.5 * s, -0.05), Vec3(s, 0.5 * s, 0.05));
+    LoosePiece piece;
+    piece.vertices_P = box.vertices_W;
+    piece.triangles = box.triangles;
+    pieces.push_back(piece);
+  }
+  std::vector<DebrisHeights> alone;
+  for (const LoosePiece& p : pieces) alone.emplace_back(std::vector<LoosePiece>{p});
+  DebrisHeights all(pieces);
+  for (int round = 0; round < 3; ++round) {
+    std::vector<core::Pose> poses;
+    // The last round spreads the pieces over 600 m: more cells than the grid allows at its
+    // usual size, so it grows its cells.
+    const double spread = round == 2 ? 300.0 : 3.0;
+    for (size_t k = 0; k < pieces.size(); ++k) {
+      poses.push_back(core::make_pose(
+          Vec3(rng.uniform(-spread, spread), rng.uniform(-spread, spread), rng.uniform(0, 0.3)),
+          rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-3, 3)));
+      alone[k].set_poses({poses.back()});
+    }
+    all.set_poses(poses);
+    int hits = 0;
+    for (int q = 0; q < 20000; ++q) {
+      const size_t near = static_cast<size_t>(rng.uniform(0, static_cast<double>(pieces.size())));
+      // Half the queries near a piece's centre, half anywhere (and beyond the field).
+      const Vec3 centre = poses[std::min(near, pieces.size() - 1)].translation();
+      const double x =
+          q % 2 ? centre.x() + rng.uniform(-0.2, 0.2) : rng.uniform(-spread - 1, spread + 1);
+      const double y =
+          q % 2 ? centre.y() + rng.uniform(-0.2, 0.2) : rng.uniform(-spread - 1, spread + 1);
+      double expected = -std::numeric_limits<double>::infinity();
+      for (const DebrisHeights& one : alone) expected = std::max(expected, one.height_at(x, y));
+      ASSERT_EQ(all.height_at(x, y), expected) << "round " << round << " at " << x << ", " << y;
+      hits += std::isfinite(expected);
+    }
+    EXPECT_GT(hits, 2500) << "round " << round;  // enough queries land on a piece
+  }
 }
 
 }  // namespace
