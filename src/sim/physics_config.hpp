@@ -10,7 +10,8 @@ struct PhysicsConfig {
   /// Physics time step, s, in (0, 0.02]. 1/1000 s, chosen by the convergence study
   /// (tests/sim/convergence_study_test.cpp, label slow): at 1/1000 vs 1/2000 the flat-drive,
   /// ramp and step-climb poses agree within 1 cm and 0.01 rad, climb times within 0.1 s, and
-  /// the spin-in-place yaw within 0.01 rad; at 1/500 the spin yaw is off by 0.025 rad (4.6 %).
+  /// the mean spin-in-place yaw over 32 perturbed starts within 0.01 rad (0.5248 vs 0.5241
+  /// rad; one spin varies by sd 0.017 rad between starts); at 1/500 that mean is 0.016 rad off.
   double dt_s = 1.0 / 1000.0;
   double gravity_mps2 = 9.81;  ///< magnitude along -z of W, m/s^2, in [0, 50]
   int solver_iterations = 50;  ///< sequential-impulse iterations, in [1, 1000]
