@@ -1,5 +1,6 @@
 #include "study/run.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -358,6 +359,11 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
                           dir.string() + "; once the cause is fixed, run again with --resume");
   }
   progress.close();
+  report.jobs = jobs;
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) == 0) {
+    report.peak_resident_bytes = static_cast<size_t>(usage.ru_maxrss) * 1024;  // KiB on Linux
+  }
   const std::string table = write_summaries(dir);
   out << table;
   const bool interrupted = cancel && cancel->load();
@@ -367,7 +373,12 @@ RunReport run_suite(const RunOptions& options, const RunnerFactory& factory, std
         << "; run again with --resume to finish\n";
     report.exit_code = static_cast<int>(core::ExitCode::kInterrupted);
   } else {
-    err << "results in " << dir.string() << "\n";
+    err << "results in " << dir.string();
+    if (report.peak_resident_bytes > 0) {
+      err << " (peak memory " << (report.peak_resident_bytes + (1 << 19)) / (1 << 20) << " MB with "
+          << jobs << (jobs == 1 ? " worker)" : " workers)");
+    }
+    err << "\n";
   }
   return report;
 }

@@ -57,6 +57,10 @@ struct RunReport {
   size_t trials_total = 0;    ///< selected
   size_t trials_run = 0;      ///< finished in this invocation
   size_t trials_skipped = 0;  ///< already recorded (--resume)
+  /// The process's peak resident memory when the run ended, bytes (every worker's worlds
+  /// together, with the suite and the records).
+  size_t peak_resident_bytes = 0;
+  int jobs = 0;  ///< worker threads the run used
 };
 
 /// results/<suite>-<UTC timestamp>/: where a run writes when no output folder is given.

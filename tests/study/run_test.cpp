@@ -125,7 +125,10 @@ std::vector<std::string> stable_lines(const fs::path& dir) {
 TEST_F(Batch, SameRecordsWithOneTwoThreadsAndTwoMergedShards) {
   const fs::path suite = write_suite(kSuite);
   run(suite, dir_ / "j1", 1);
-  run(suite, dir_ / "j2", 2);
+  const RunReport two = run(suite, dir_ / "j2", 2);
+  EXPECT_EQ(two.jobs, 2);
+  EXPECT_GT(two.peak_resident_bytes, size_t{1} << 20);  // the process's peak, in bytes
+  EXPECT_LT(two.peak_resident_bytes, size_t{1} << 40);
   run(suite, dir_ / "s0", 2, {"", {}, "", 0, 2});
   run(suite, dir_ / "s1", 1, {"", {}, "", 1, 2});
   // A duplicate shard is dropped by the merge.
