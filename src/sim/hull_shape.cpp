@@ -113,7 +113,10 @@ int ClimbingHullShape::climb(int at, const btVector3& direction) const {
 btVector3 ClimbingHullShape::localGetSupportingVertexWithoutMargin(
     const btVector3& direction) const {
   if (!climbs()) return btConvexHullShape::localGetSupportingVertexWithoutMargin(direction);
-  const int at = climb(start_of_cell_[static_cast<size_t>(cube_cell(direction))], direction);
+  // With a scaling S the support of the scaled hull in d is S times the support of the points
+  // in S d, as Bullet's scan computes it.
+  const btVector3 scaled = direction * getLocalScaling();
+  const int at = climb(start_of_cell_[static_cast<size_t>(cube_cell(scaled))], scaled);
   return getUnscaledPoints()[at] * getLocalScaling();
 }
 

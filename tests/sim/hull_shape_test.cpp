@@ -98,6 +98,24 @@ TEST(ClimbingHullShape, AFlatPointSetClimbsItsPolygonAndASinglePointIsScanned) {
   EXPECT_EQ(point.localGetSupportingVertexWithoutMargin(btVector3(1, 0, 0)), btVector3(1, 2, 3));
 }
 
+TEST(ClimbingHullShape, AScaledHullClimbsInTheScaledDirection) {
+  core::Rng rng(2);
+  std::vector<Vec3> sphere;
+  for (int k = 0; k < 200; ++k)
+    sphere.push_back(Vec3(rng.normal(), rng.normal(), rng.normal()).normalized());
+  ClimbingHullShape hull(sphere, 0.002);
+  btConvexHullShape scanned;
+  for (int i = 0; i < hull.getNumPoints(); ++i)
+    scanned.addPoint(hull.getUnscaledPoints()[i], false);
+  hull.setLocalScaling(btVector3(3.0, 0.5, 1.5));
+  scanned.setLocalScaling(btVector3(3.0, 0.5, 1.5));
+  for (int k = 0; k < 2000; ++k) {
+    const btVector3 d(rng.normal(), rng.normal(), rng.normal());
+    ASSERT_EQ(d.dot(hull.localGetSupportingVertexWithoutMargin(d)),
+              d.dot(scanned.localGetSupportingVertexWithoutMargin(d)));
+  }
+}
+
 TEST(ClimbingHullShape, TheMarginIsAddedAlongTheDirection) {
   const std::vector<Vec3> tetra = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
   const ClimbingHullShape hull(tetra, 0.01, 2);
