@@ -47,8 +47,10 @@ bool ClimbingHullShape::build_edge_graph(const btConvexHullComputer& hull) {
   }
   first_neighbour_ = std::move(first);
   neighbours_ = std::move(all);
-  // The table: the scan's answer for each cell's centre direction.
+  // The table: a support vertex of each cell's centre direction, each found by climbing from
+  // the previous cell's (the climb's answer is a maximum wherever it starts).
   start_of_cell_.assign(6 * kCubeCells * kCubeCells, 0);
+  int previous = 0;
   for (int face = 0; face < 6; ++face) {
     for (int iu = 0; iu < kCubeCells; ++iu) {
       for (int iv = 0; iv < kCubeCells; ++iv) {
@@ -59,11 +61,8 @@ bool ClimbingHullShape::build_edge_graph(const btConvexHullComputer& hull) {
         d[axis] = face % 2 == 0 ? 1.0 : -1.0;
         d[(axis + 1) % 3] = u;
         d[(axis + 2) % 3] = v;
-        int best = 0;
-        for (int i = 1; i < n; ++i) {
-          if (d.dot(m_unscaledPoints[i]) > d.dot(m_unscaledPoints[best])) best = i;
-        }
-        start_of_cell_[static_cast<size_t>(cube_cell(d))] = best;
+        previous = climb(previous, d);
+        start_of_cell_[static_cast<size_t>(cube_cell(d))] = previous;
       }
     }
   }

@@ -44,8 +44,8 @@ class ClimbingHullShape final : public btConvexHullShape {
   static int cube_cell(const btVector3& direction);
   std::vector<int> first_neighbour_;  // per vertex, offsets into neighbours_, and one past the end
   std::vector<int> neighbours_;
-  static constexpr int kCubeCells = 6;  // per edge of each cube face
-  std::vector<int> start_of_cell_;      // per cube-map cell of directions, where a walk starts
+  static constexpr int kCubeCells = 16;  // per edge of each cube face
+  std::vector<int> start_of_cell_;       // per cube-map cell of directions, where a walk starts
 };
 
 }  // namespace crawlbench::sim
