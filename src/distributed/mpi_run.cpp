@@ -141,7 +141,20 @@ class WorkQueue {
   void run_round(const SuiteSpec& suite, const std::vector<TrialRef>& todo,
                  const TrialRunner& runner, const SchedulerOptions& options, const fs::path& dir,
                  const FinishedCallback& on_finished) {
-    if (!pool_) start(suite, todo, runner, options, dir);
+    if (!started_) start(suite, todo, options, dir);
+    // The round's own workers: they run trials with this round's runner and suite, which the
+    // caller destroys once the round returns or throws (the launcher's SIGTERM unwinds through
+    // run_suite), so they are stopped and joined before either (trials in flight end
+    // cancelled, unrecorded).
+    pool_ = std::make_unique<TrialExecutor>(suite, runner, options);
+    suite_ = &suite;
+    const struct EndOfRound {
+      WorkQueue& queue;
+      ~EndOfRound() {
+        queue.pool_.reset();
+        queue.suite_ = nullptr;
+      }
+    } end_of_round{*this};
     todo_ = &todo;
     next_ = 0;
     on_finished_ = &on_finished;
@@ -184,7 +197,7 @@ class WorkQueue {
   void finish() {
     if (finished_) return;
     finished_ = true;
-    if (!pool_) {
+    if (!started_) {
       std::string stop = json{{"run", false}}.dump();
       broadcast_text(stop, 0);
       return;
@@ -223,14 +236,13 @@ class WorkQueue {
       if (total) err_ << " (" << 1e6 * cpu_s / static_cast<double>(total) << " us per trial)";
       err_ << "\n";
     }
-    pool_.reset();
   }
 
   /// Trials that other ranks cancelled (SIGINT): they are not recorded.
   size_t cancelled_elsewhere() const { return cancelled_elsewhere_; }
 
  private:
-  void start(const SuiteSpec& suite, const std::vector<TrialRef>& todo, const TrialRunner& runner,
+  void start(const SuiteSpec& suite, const std::vector<TrialRef>& todo,
              const SchedulerOptions& options, const fs::path& dir) {
     // On --resume, the trials the previous run had handed out but not recorded are named.
     const fs::path log_file = dir / "mpi_queue.log";
@@ -254,8 +266,7 @@ class WorkQueue {
                              {"record_trajectories", options.record_trajectories}}
                             .dump();
     broadcast_text(setup, 0);
-    pool_ = std::make_unique<TrialExecutor>(suite, runner, options);
-    suite_ = &suite;
+    started_ = true;
     dir_ = dir;
     cpu_start_s_ = thread_cpu_seconds();
   }
@@ -268,7 +279,7 @@ class WorkQueue {
     // may be gone: nothing more is sent or awaited.
     err_ << "mpi: rank 0 received signal " << sig << " (the launcher ends the job: a rank died, "
          << "or it was interrupted); " << in_flight_text(ranks_) << "\n";
-    if (pool_) {
+    if (started_) {
       err_ << "mpi: every finished trial is in " << (dir_ / "trials.jsonl").string()
            << "; run the same command with --resume to finish\n";
     }
@@ -350,6 +361,9 @@ class WorkQueue {
           break;
         }
         case kTagResult: {
+          // A rank has trials only within a round, so its results arrive within one.
+          if (suite_ == nullptr)
+            throw std::runtime_error("a trial's result arrived between rounds");
           DecodedResult r = decode_result(receive_text(status));
           record(source, trial_id(suite_->scenarios.at(r.scenario).name, r.index),
                  std::move(r.done));
@@ -381,8 +395,9 @@ class WorkQueue {
   std::vector<RankState> ranks_;
   std::vector<size_t> pending_;  ///< per rank: the trials it asked for and still waits for
   std::unique_ptr<QueueLog> log_;
-  std::unique_ptr<TrialExecutor> pool_;
-  const SuiteSpec* suite_ = nullptr;
+  bool started_ = false;                 ///< the setup went out: the ranks serve trials
+  std::unique_ptr<TrialExecutor> pool_;  ///< rank 0's workers, during a round only
+  const SuiteSpec* suite_ = nullptr;     ///< the round's suite, during a round only
   fs::path dir_;
   const std::vector<TrialRef>* todo_ = nullptr;  ///< the round's trials (none between rounds)
   size_t next_ = 0;
