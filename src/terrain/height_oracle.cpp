@@ -15,6 +15,37 @@ constexpr double kMinProjectedDoubleArea = 1e-14;
 constexpr double kMinRelativeNormalZ = 1e-12;
 constexpr int kMaxBuckets = 4'000'000;
 
+// x-y bounds [x0, x1, y0, y1].
+using Box = std::array<double, 4>;
+
+// A grid's bucket table (count, then fill: no per-bucket allocation): every box is listed, by
+// its index in `boxes`, in each cell of the nx x ny grid at `origin_x`, `origin_y` (cells of
+// 1 / inv_cell) that it meets grown by `slack`; start has nx * ny + 1 offsets into items.
+void fill_buckets(const std::vector<Box>& boxes, double origin_x, double origin_y, double inv_cell,
+                  int nx, int ny, double slack, std::vector<uint32_t>& start,
+                  std::vector<uint32_t>& items) {
+  const auto cell_range = [&](double lo, double hi, double origin, int n) {
+    const int a = static_cast<int>(std::floor((lo - slack - origin) * inv_cell));
+    const int b = static_cast<int>(std::floor((hi + slack - origin) * inv_cell));
+    return std::pair<int, int>(std::clamp(a, 0, n - 1), std::clamp(b, 0, n - 1));
+  };
+  const auto for_each_cell = [&](const Box& box, auto&& visit) {
+    const auto [i0, i1] = cell_range(box[0], box[1], origin_x, nx);
+    const auto [j0, j1] = cell_range(box[2], box[3], origin_y, ny);
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) visit(static_cast<size_t>(j) * nx + i);
+    }
+  };
+  start.assign(static_cast<size_t>(nx) * ny + 1, 0);
+  for (const Box& box : boxes) for_each_cell(box, [&](size_t cell) { ++start[cell + 1]; });
+  for (size_t cell = 1; cell < start.size(); ++cell) start[cell] += start[cell - 1];
+  items.resize(start.back());
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+  for (uint32_t k = 0; k < boxes.size(); ++k) {
+    for_each_cell(boxes[k], [&](size_t cell) { items[fill[cell]++] = k; });
+  }
+}
+
 }  // namespace
 
 HeightOracle::HeightOracle(const TerrainMesh& mesh, double cell_m) {
@@ -22,7 +53,7 @@ HeightOracle::HeightOracle(const TerrainMesh& mesh, double cell_m) {
   double lo_y = lo_x;
   double hi_x = -lo_x;
   double hi_y = -lo_x;
-  std::vector<std::array<double, 4>> boxes;  // x-y bounds of each kept facet
+  std::vector<Box> boxes;  // x-y bounds of each kept facet
   for (const auto& t : mesh.triangles) {
     const core::Vec3& p0 = mesh.vertices_W[t[0]];
     const core::Vec3& p1 = mesh.vertices_W[t[1]];
@@ -95,37 +126,8 @@ HeightOracle::HeightOracle(const TerrainMesh& mesh, double cell_m) {
   nx_ = std::max(1, static_cast<int>(std::ceil((hi_x + 1e-9 - min_x_) * inv_cell_)));
   ny_ = std::max(1, static_cast<int>(std::ceil((hi_y + 1e-9 - min_y_) * inv_cell_)));
 
-  const auto cell_range = [&](double lo, double hi, double origin, int n) {
-    const double s = kEdgeSlack + 1e-12;
-    int a = static_cast<int>(std::floor((lo - s - origin) * inv_cell_));
-    int b = static_cast<int>(std::floor((hi + s - origin) * inv_cell_));
-    return std::pair<int, int>(std::clamp(a, 0, n - 1), std::clamp(b, 0, n - 1));
-  };
-  // Two passes (count, then fill): a compact bucket table with no per-bucket allocation.
-  std::vector<uint32_t> count(static_cast<size_t>(nx_) * ny_ + 1, 0);
-  for (const auto& b : boxes) {
-    auto [i0, i1] = cell_range(b[0], b[1], min_x_, nx_);
-    auto [j0, j1] = cell_range(b[2], b[3], min_y_, ny_);
-    for (int j = j0; j <= j1; ++j) {
-      for (int i = i0; i <= i1; ++i) ++count[static_cast<size_t>(j) * nx_ + i];
-    }
-  }
-  bucket_start_.assign(count.size(), 0);
-  uint32_t total = 0;
-  for (size_t k = 0; k + 1 < count.size(); ++k) {
-    bucket_start_[k] = total;
-    total += count[k];
-  }
-  bucket_start_.back() = total;
-  bucket_facets_.resize(total);
-  std::vector<uint32_t> fill(bucket_start_.begin(), bucket_start_.end() - 1);
-  for (uint32_t f = 0; f < boxes.size(); ++f) {
-    auto [i0, i1] = cell_range(boxes[f][0], boxes[f][1], min_x_, nx_);
-    auto [j0, j1] = cell_range(boxes[f][2], boxes[f][3], min_y_, ny_);
-    for (int j = j0; j <= j1; ++j) {
-      for (int i = i0; i <= i1; ++i) bucket_facets_[fill[static_cast<size_t>(j) * nx_ + i]++] = f;
-    }
-  }
+  fill_buckets(boxes, min_x_, min_y_, inv_cell_, nx_, ny_, kEdgeSlack + 1e-12, bucket_start_,
+               bucket_facets_);
 }
 
 double HeightOracle::height_at(double x, double y) const {
@@ -179,12 +181,17 @@ void DebrisHeights::set_poses(const std::vector<core::Pose>& X_WP) {
   // facets could not match a query anyway).
   constexpr double kDebrisCell_m = 0.25;
   constexpr int kMaxCells = 1 << 20;
-  const auto finite = [](const Piece& p) {
-    return std::isfinite(p.x0) && std::isfinite(p.x1) && std::isfinite(p.y0) && std::isfinite(p.y1);
-  };
+  std::vector<Box> boxes;
+  std::vector<uint32_t> piece_of_box;
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
-  for (const Piece& p : pieces_) {
-    if (!finite(p)) continue;
+  for (uint32_t k = 0; k < pieces_.size(); ++k) {
+    const Piece& p = pieces_[k];
+    if (!(std::isfinite(p.x0) && std::isfinite(p.x1) && std::isfinite(p.y0) &&
+          std::isfinite(p.y1))) {
+      continue;
+    }
+    boxes.push_back({p.x0, p.x1, p.y0, p.y1});
+    piece_of_box.push_back(k);
     x0 = std::min(x0, p.x0);
     y0 = std::min(y0, p.y0);
     x1 = std::max(x1, p.x1);
@@ -193,45 +200,22 @@ void DebrisHeights::set_poses(const std::vector<core::Pose>& X_WP) {
   grid_nx_ = grid_ny_ = 0;
   cell_start_.assign(1, 0);
   cell_pieces_.clear();
-  if (!(x0 <= x1 && y0 <= y1)) return;
+  if (boxes.empty()) return;
   double cell = kDebrisCell_m;
   while (((x1 - x0) / cell + 1) * ((y1 - y0) / cell + 1) > kMaxCells) cell *= 2;
   grid_x0_ = x0;
   grid_y0_ = y0;
-  grid_cell_m_ = cell;
-  grid_nx_ = static_cast<int>((x1 - x0) / cell) + 1;
-  grid_ny_ = static_cast<int>((y1 - y0) / cell) + 1;
-  const auto index = [&](double v, double v0, int n) {
-    return std::clamp(static_cast<int>((v - v0) / cell), 0, n - 1);
-  };
-  cell_start_.assign(static_cast<size_t>(grid_nx_) * grid_ny_ + 1, 0);
-  for (int pass = 0; pass < 2; ++pass) {
-    std::vector<uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    if (pass == 1) cell_pieces_.resize(cell_start_.back());
-    for (size_t k = 0; k < pieces_.size(); ++k) {
-      const Piece& p = pieces_[k];
-      if (!finite(p)) continue;
-      for (int iy = index(p.y0, y0, grid_ny_); iy <= index(p.y1, y0, grid_ny_); ++iy) {
-        for (int ix = index(p.x0, x0, grid_nx_); ix <= index(p.x1, x0, grid_nx_); ++ix) {
-          const size_t c = static_cast<size_t>(iy) * grid_nx_ + ix;
-          if (pass == 0) {
-            ++cell_start_[c + 1];
-          } else {
-            cell_pieces_[fill[c]++] = static_cast<uint32_t>(k);
-          }
-        }
-      }
-    }
-    if (pass == 0) {
-      for (size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
-    }
-  }
+  grid_inv_cell_ = 1.0 / cell;
+  grid_nx_ = static_cast<int>((x1 - x0) * grid_inv_cell_) + 1;
+  grid_ny_ = static_cast<int>((y1 - y0) * grid_inv_cell_) + 1;
+  fill_buckets(boxes, x0, y0, grid_inv_cell_, grid_nx_, grid_ny_, 0.0, cell_start_, cell_pieces_);
+  for (uint32_t& k : cell_pieces_) k = piece_of_box[k];
 }
 
 double DebrisHeights::height_at(double x, double y) const {
   double best = -std::numeric_limits<double>::infinity();
-  const double fx = (x - grid_x0_) / grid_cell_m_;
-  const double fy = (y - grid_y0_) / grid_cell_m_;
+  const double fx = (x - grid_x0_) * grid_inv_cell_;
+  const double fy = (y - grid_y0_) * grid_inv_cell_;
   // Outside the grid no box reaches (x, y); the boxes' own test below stays exact.
   if (!(fx >= 0 && fy >= 0 && fx < grid_nx_ && fy < grid_ny_)) return best;
   const size_t cell = static_cast<size_t>(fy) * grid_nx_ + static_cast<size_t>(fx);

@@ -78,7 +78,7 @@ class DebrisHeights {
   // A grid over the pieces' x-y boxes at the last set_poses(): the pieces whose box meets each
   // cell, so a query tests only those (a rubble field has hundreds of pieces, and the oracle map
   // asks for tens of thousands of heights per tick).
-  double grid_x0_ = 0.0, grid_y0_ = 0.0, grid_cell_m_ = 1.0;
+  double grid_x0_ = 0.0, grid_y0_ = 0.0, grid_inv_cell_ = 1.0;
   int grid_nx_ = 0, grid_ny_ = 0;
   std::vector<uint32_t> cell_start_, cell_pieces_;
 };
