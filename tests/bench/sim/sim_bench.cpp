@@ -33,11 +33,23 @@ void BM_Steps(benchmark::State& state) {
   const bool belt_model = state.range(1) != 0;
   const bool driving = state.range(2) != 0;
   const int iterations = static_cast<int>(state.range(3));
-  World world = make_world(terrain, belt_model, iterations);
-  world.advance(1.0);  // settle
-  if (driving) world.set_velocity_command(0.2, 0.1);
+  auto start = [&] {
+    World world = make_world(terrain, belt_model, iterations);
+    world.advance(1.0);  // settle
+    if (driving) world.set_velocity_command(0.2, 0.1);
+    return world;
+  };
+  // A drive starts again every 5 s of simulated time, so that a long run measures the same
+  // stretch of terrain as a short one (and does not drive off its end).
+  constexpr int64_t kStepsPerDrive = 5000;
+  World world = start();
   double contacts = 0;
   for (auto _ : state) {
+    if (world.step_count() >= kStepsPerDrive + 1000) {
+      state.PauseTiming();
+      world = start();
+      state.ResumeTiming();
+    }
     world.step();
     contacts += static_cast<double>(world.contacts().size());
   }
