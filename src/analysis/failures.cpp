@@ -240,9 +240,11 @@ std::optional<std::pair<std::string, size_t>> majority(const std::map<std::strin
 
 std::string FailureCluster::mechanism() const {
   FailureSignature primary = signature;
-  primary.resting_on = "?";
-  primary.terrain = "?";
-  primary.flippers_short = "none";
+  // Strings, not literals: in the unity build GCC 12 inlines operator=(const char*) into a copy
+  // it then takes for an overlapping one (-Wrestrict, GCC bug 105651), an error under -Werror.
+  primary.resting_on = std::string("?");
+  primary.terrain = std::string("?");
+  primary.flippers_short = std::string("none");
   return primary.description();
 }
 

@@ -212,8 +212,6 @@ TEST_F(CliTest, ValidateDirectoryIsAnError) {
   EXPECT_TRUE(contains(r.output, "directory")) << r.output;
 }
 
-}  // namespace
-
 // A suite named by a bare file name from its own folder (`cd suites && crawlbench run s.yaml`):
 // its folder is the empty path, and the terrain lookup must still walk up from the working
 // directory instead of failing to make "" absolute.
@@ -229,6 +227,7 @@ TEST_F(CliTest, SuiteGivenAsBareFileNameFindsItsNamedTerrain) {
   EXPECT_TRUE(contains(r.output, "s#1")) << r.output;
 }
 
+}  // namespace
 }  // namespace crawlbench
 
 namespace crawlbench {
