@@ -14,7 +14,8 @@ core::Catalog catalog() {
       {"outcome", "tipped_over", "the tilt exceeded success.tilt_limit_deg"},
       {"outcome", "stuck", "less than stuck.distance_m of progress in stuck.window_s"},
       {"outcome", "timeout", "simulated time reached success.time_limit_s"},
-      {"outcome", "out_of_bounds", "the robot origin left success.bounds"},
+      {"outcome", "out_of_bounds",
+       "the robot origin left success.bounds or came within its reach of the terrain's edge"},
       {"outcome", "error",
        "NaN, divergence, an exception, the wall limit, a crash, or a start "
        "inside the goal"},

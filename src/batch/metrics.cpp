@@ -461,9 +461,13 @@ std::optional<Outcome> MetricsObserver::observe(const StepSample& s) {
   first_ = false;
   last_time_s_ = s.time_s;
 
+  const bool over_terrain = !config_.terrain_footprint || config_.terrain_footprint->contains(p);
   if (was_first && success_.goal.contains(p)) {
     flags_.push_back("started_in_goal");
     end(Outcome::kError, "the robot starts inside its goal region, so the trial cannot count");
+  } else if (was_first && !over_terrain) {
+    end(Outcome::kError, "the robot starts with a part beyond the terrain's edge (origin at (" +
+                             format_seconds(p.x()) + ", " + format_seconds(p.y()) + ") m)");
   } else if (tilt > success_.tilt_limit_rad) {
     end(Outcome::kTippedOver, "tilt " + format_seconds(core::rad_to_deg(tilt)) +
                                   " deg exceeded the limit at t = " + format_seconds(s.time_s) +
@@ -473,6 +477,10 @@ std::optional<Outcome> MetricsObserver::observe(const StepSample& s) {
     end(Outcome::kSuccess, "");
   } else if (success_.bounds && !success_.bounds->contains(p)) {
     end(Outcome::kOutOfBounds, "left the bounds at t = " + format_seconds(s.time_s) + " s");
+  } else if (!over_terrain) {
+    end(Outcome::kOutOfBounds, "reached the terrain's edge at t = " + format_seconds(s.time_s) +
+                                   " s (origin at (" + format_seconds(p.x()) + ", " +
+                                   format_seconds(p.y()) + ") m)");
   } else {
     if (success_.stuck_window_s > 0.0) {
       window_.emplace_back(s.time_s, distance);

@@ -86,6 +86,10 @@ struct MetricsConfig {
                                                   ///< the robot origin is inside (e.g. an ascent)
   double robot_mass_kg = 0.0;  ///< set by the runner (not YAML) for the force-angle
                                ///< measure; 0 reports the angle only
+  /// Set by the runner (not YAML): where the robot origin keeps all of the robot over the
+  /// terrain (its x-y extent less the robot's reach). Leaving it is out_of_bounds, starting
+  /// outside it an error: past the world's edge a robot falls for the model's sake.
+  std::optional<Region> terrain_footprint;
 };
 
 /// Reads `success:`; `require_all` demands goal and time_limit_s (false for partial layers).

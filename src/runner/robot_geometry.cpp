@@ -38,6 +38,33 @@ double start_height(const terrain::HeightOracle& oracle, const robot::RobotModel
   return z + kStartSettleGap_m;
 }
 
+double horizontal_reach_m(const robot::RobotModel& model, const std::vector<core::Pose>& X_RL) {
+  double reach = 0.0;
+  for (size_t i = 0; i < model.links.size(); ++i) {
+    for (const robot::CollisionShape& shape : model.links[i].collisions) {
+      for (const core::Vec3& p_L : shape.vertices_L) {
+        reach = std::max(reach, (X_RL[i] * p_L).head<2>().norm());
+      }
+    }
+  }
+  return reach;
+}
+
+batch::Region terrain_footprint(const terrain::TerrainMesh& mesh, double reach_m) {
+  batch::Region region;
+  if (mesh.vertices_W.empty()) return region;
+  core::Vec3 lo = mesh.vertices_W.front(), hi = lo;
+  for (const core::Vec3& v : mesh.vertices_W) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  region.x_min_m = lo.x() + reach_m;
+  region.x_max_m = hi.x() - reach_m;
+  region.y_min_m = lo.y() + reach_m;
+  region.y_max_m = hi.y() - reach_m;
+  return region;
+}
+
 std::vector<sensors::RayMesh> link_meshes(const robot::RobotModel& model) {
   std::vector<sensors::RayMesh> meshes(model.links.size());
   for (size_t i = 0; i < model.links.size(); ++i) {

@@ -1,14 +1,16 @@
 #pragma once
 /// What the physics trial computes from the robot model alone: where it starts above the
-/// terrain, its links as ray-scene meshes, the controller's map origin, its centre of mass, and
-/// a payload-scaled copy.
+/// terrain, how far it reaches and so where on the terrain its origin can go, its links as
+/// ray-scene meshes, the controller's map origin, its centre of mass, and a payload-scaled copy.
 
 #include <vector>
 
+#include "batch/metrics.hpp"
 #include "core/frames.hpp"
 #include "robot/robot_model.hpp"
 #include "sensors/ray_scene.hpp"
 #include "terrain/height_oracle.hpp"
+#include "terrain/terrain_mesh.hpp"
 
 namespace crawlbench::runner {
 
@@ -25,6 +27,15 @@ inline constexpr double kStartSettleGap_m = 0.004;
 /// over the terrain.
 double start_height(const terrain::HeightOracle& oracle, const robot::RobotModel& model,
                     const std::vector<core::Pose>& X_RL, double x, double y, double yaw);
+
+/// The largest horizontal distance from R's origin to a vertex of a collision shape with the
+/// links at `X_RL`, m: how far the robot reaches around its origin at any heading.
+double horizontal_reach_m(const robot::RobotModel& model, const std::vector<core::Pose>& X_RL);
+
+/// The x-y region in which an origin keeps a robot of horizontal reach `reach_m` over the
+/// terrain: the static mesh's x-y bounding box shrunk by `reach_m` on each side (loose pieces
+/// are not ground). Empty terrains give an unbounded region.
+batch::Region terrain_footprint(const terrain::TerrainMesh& mesh, double reach_m);
 
 /// The robot's links as meshes for the ray scene (in link frames), so the robot occludes itself.
 /// The LiDAR's own housing is left out (empty mesh): the sensor sits inside it.

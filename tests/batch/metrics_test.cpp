@@ -122,6 +122,35 @@ TEST(Metrics, TipOverStuckTimeoutAndOutOfBounds) {
   EXPECT_NEAR(d.metrics().sim_time_s, 2.0, 0.011);
 }
 
+// The runner's terrain footprint: leaving it ends the trial as out_of_bounds, not as the fall
+// off the world's edge that would follow; starting outside it is a configuration error.
+TEST(Metrics, TheTerrainsEdgeIsOutOfBoundsAndStartingBeyondItAnError) {
+  MetricsConfig over_ground;
+  over_ground.terrain_footprint = Region{};
+  over_ground.terrain_footprint->x_min_m = -5.0;
+  over_ground.terrain_footprint->y_max_m = 1.0;
+  const auto sideways = run(goal_at(10.0), over_ground, 0.01, 20.0, [](double t) {
+    StepSample s = at(t, 0.1 * t);
+    s.X_WR.translation().y() = 0.5 * t;
+    return s;
+  });
+  EXPECT_EQ(sideways.outcome(), Outcome::kOutOfBounds);
+  EXPECT_NEAR(sideways.metrics().sim_time_s, 2.0, 0.011);
+  EXPECT_NE(sideways.message().find("terrain's edge"), std::string::npos) << sideways.message();
+
+  const auto beyond = run(goal_at(10.0), over_ground, 0.01, 20.0, [](double t) {
+    StepSample s = at(t, 0.1 * t);
+    s.X_WR.translation().y() = 1.5;
+    return s;
+  });
+  EXPECT_EQ(beyond.outcome(), Outcome::kError);
+  EXPECT_NEAR(beyond.metrics().sim_time_s, 0.0, 1e-9);
+
+  const auto inside =
+      run(goal_at(1.0), over_ground, 0.01, 20.0, [](double t) { return at(t, 0.1 * t); });
+  EXPECT_EQ(inside.outcome(), Outcome::kSuccess);
+}
+
 TEST(Metrics, StuckWindowByHand) {
   // Standing still from the start: stuck exactly when a full window has passed.
   SuccessCriteria s = goal_at(10.0);

@@ -48,6 +48,41 @@ TEST(RobotGeometry, TheStartHeightPutsTheLowestVertexTheSettleGapAboveTheGround)
       << "no vertex over the terrain";
 }
 
+TEST(RobotGeometry, TheTerrainFootprintKeepsTheWholeRobotOverTheGround) {
+  const robot::RobotModel model = shipped_robot();
+  const std::vector<core::Pose> X_RL =
+      model.link_poses_root(std::vector<double>(model.joints.size()));
+  const double reach = horizontal_reach_m(model, X_RL);
+  // The crawler with its flippers level: at least half its length with flippers, and within
+  // its half-diagonal (body half length plus a flipper, body half width plus a flipper).
+  const auto& k = model.config.kinematics;
+  EXPECT_GT(reach, k.l_b_m / 2 + k.l_f_m - 0.01);
+  EXPECT_LT(reach, std::hypot(k.l_b_m / 2 + k.l_f_m + k.r_p_m, k.w_b_m / 2 + k.w_f_m) + 0.01);
+
+  const batch::Region region = terrain_footprint(level_ground(0.2, 3.0), reach);
+  EXPECT_DOUBLE_EQ(*region.x_min_m, -3.0 + reach);
+  EXPECT_DOUBLE_EQ(*region.x_max_m, 3.0 - reach);
+  EXPECT_DOUBLE_EQ(*region.y_min_m, -3.0 + reach);
+  EXPECT_DOUBLE_EQ(*region.y_max_m, 3.0 - reach);
+  EXPECT_FALSE(region.z_min_m || region.z_max_m);
+  // Every vertex of a robot whose origin is at the footprint's corner, at any heading, is over
+  // the ground.
+  for (double yaw = 0; yaw < 6.3; yaw += 0.1) {
+    const core::Pose X_WR =
+        core::make_pose(core::Vec3(*region.x_max_m, *region.y_min_m, 0.3), 0, 0, yaw);
+    for (size_t i = 0; i < model.links.size(); ++i) {
+      for (const robot::CollisionShape& shape : model.links[i].collisions) {
+        for (const core::Vec3& p_L : shape.vertices_L) {
+          const core::Vec3 p_W = X_WR * (X_RL[i] * p_L);
+          EXPECT_LE(std::abs(p_W.x()), 3.0 + 1e-9);
+          EXPECT_LE(std::abs(p_W.y()), 3.0 + 1e-9);
+        }
+      }
+    }
+  }
+  EXPECT_FALSE(terrain_footprint(terrain::TerrainMesh{}, reach).bounded());
+}
+
 TEST(RobotGeometry, CentreOfMassAndMapOriginFollowTheModel) {
   const robot::RobotModel model = shipped_robot();
   const std::vector<core::Pose> X_RL =
