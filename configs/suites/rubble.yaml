@@ -3,7 +3,7 @@
 # seeded, perturbed trials per cell (600 in all). Every piece lies in a stable pose; pieces of
 # 10 kg or less are loose rigid bodies (concrete, 2400 kg/m^3; wood, 600, in rubble_loose).
 # Oracle map (the paper's assumption): what it measures is the controller on the terrain, not
-# perception. About 40 minutes on 2 cores:
+# perception. About 20 minutes on 2 cores:
 #   crawlbench run configs/suites/rubble.yaml
 kind: suite
 name: rubble

@@ -7,16 +7,21 @@
 namespace crawlbench::sim {
 
 struct PhysicsConfig {
-  /// Physics time step, s, in (0, 0.02]. 1/1000 s, chosen by the convergence study
-  /// (tests/sim/convergence_study_test.cpp, label slow): at 1/1000 vs 1/2000 the flat-drive,
-  /// ramp and step-climb poses agree within 1 cm and 0.01 rad, climb times within 0.1 s, and
-  /// the mean spin-in-place yaw over 32 perturbed starts within 0.01 rad (0.5248 vs 0.5241
-  /// rad; one spin varies by sd 0.017 rad between starts); at 1/500 that mean is 0.016 rad off.
-  double dt_s = 1.0 / 1000.0;
+  /// Physics time step, s, in (0, 0.02]. 1/500 s, chosen by the convergence study
+  /// (tests/sim/convergence_study_test.cpp, label slow): at 1/500 vs 1/1000 the flat-drive,
+  /// ramp and step-climb poses agree within 1 mm and 0.001 rad and climb times within 0.01 s
+  /// (tolerances 1 cm, 0.01 rad, 0.1 s), and the step verdicts are the same. The mean yaw of a
+  /// spin in place (128 starts) is 0.5455 vs 0.5394 rad; it does not converge with dt (0.5236
+  /// at 1/2000, 0.5382 at 1/4000) or solver iterations, so it cannot pick the rate: it chose
+  /// 1/1000 before, at 32 starts, on a difference that was chance.
+  double dt_s = 1.0 / 500.0;
   double gravity_mps2 = 9.81;  ///< magnitude along -z of W, m/s^2, in [0, 50]
-  int solver_iterations = 50;  ///< sequential-impulse iterations, in [1, 1000]
-  double erp = 0.2;            ///< contact error reduction, in [0, 1]
-  bool split_impulse = true;   ///< position correction without adding energy
+  /// Sequential-impulse iterations, in [1, 1000]. Poses, climb times and forces agree from 10
+  /// on (convergence study); the skid turn's mean yaw keeps rising with them (0.522, 0.539,
+  /// 0.557 rad at 25, 50, 100), so 50 stays.
+  int solver_iterations = 50;
+  double erp = 0.2;           ///< contact error reduction, in [0, 1]
+  bool split_impulse = true;  ///< position correction without adding energy
   /// Contacts penetrating deeper than this are pushed out by split impulse (positions only);
   /// shallower ones by Baumgarte (a velocity of erp * depth / dt, which adds kinetic energy:
   /// 2 m/s for 1 cm at 1 ms). Bullet's default is 0.04 m; 0 puts every penetrating contact on

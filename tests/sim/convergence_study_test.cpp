@@ -1,10 +1,12 @@
-// Slow studies (ctest -L slow): the physics rate convergence study (dt vs dt/2) that chose
-// PhysicsConfig::dt_s, and the robustness of the step verdicts (lowest height at which flat
-// flippers fail, at dt and dt/2 and under small friction and mass changes).
+// Slow studies (ctest -L slow): the convergence studies (dt vs dt/2, and solver iterations vs
+// twice as many) that chose PhysicsConfig::dt_s and solver_iterations, and the robustness of the
+// step verdicts (lowest height at which flat flippers fail, at dt and dt/2 and under small friction
+// and mass changes).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "climb_script.hpp"
@@ -14,15 +16,15 @@ namespace {
 
 using testing::crawler;
 
-constexpr int kSpinStarts = 32;  // the mean's standard error is then about 0.003 rad
+// The spin's mean over this many perturbed starts has a standard error of about 0.002 rad.
+// (At 32 starts, 0.004: the dt study passed its 0.01 rad tolerance by chance, 0.0094.)
+constexpr int kSpinStarts = 128;
 
 /// The quantities the metrics use, from a set of manoeuvres at one dt.
 struct Metrics {
   core::Vec3 flat_p;  // pose after 5 s at 0.2 m/s
   double flat_yaw = 0;
-  double spin_yaw = 0;     // mean yaw after 3 s at omega 0.5, over kSpinStarts starts
-  double spin_yaw_sd = 0;  // its spread from one start to the next
-  core::Vec3 ramp_p;       // after 10 s toward a 25 deg ramp
+  core::Vec3 ramp_p;  // after 10 s toward a 25 deg ramp
   double ramp_pitch = 0;
   double step_time = 0;  // when the scripted 0.20 m climb completes
   double step_max_pitch = 0;
@@ -31,9 +33,36 @@ struct Metrics {
   double chassis_contact_s = 0;  // seconds with a chassis contact during the step climb
 };
 
-Metrics measure(double dt) {
-  PhysicsConfig config;
-  config.dt_s = dt;
+/// The yaw of a spin in place (3 s at omega 0.5 rad/s on flat ground): mean and spread over
+/// kSpinStarts starts.
+struct SpinYaw {
+  double mean = 0;
+  double sd = 0;
+  double standard_error() const { return sd / std::sqrt(static_cast<double>(kSpinStarts)); }
+};
+
+SpinYaw spin_yaw(const PhysicsConfig& config) {
+  // One spin's yaw moves by up to 0.02 rad when its start moves by 1 mm and 0.01 rad (which of
+  // each piece's contact points the manifolds keep changes the skid friction's lever arms): a
+  // single spin cannot tell dt apart from chance. Compare the mean over perturbed starts.
+  std::vector<double> yaws;
+  for (int k = 0; k < kSpinStarts; ++k) {
+    World w(crawler(), testing::flat(), config,
+            testing::start_pose(0.001 * (k % 32), 0.0005 * (k / 32), 0.01 * k));
+    w.set_velocity_command(0.0, 0.5);
+    w.advance(3.0);
+    yaws.push_back(testing::yaw_of(w.X_WR()) - 0.01 * k);
+  }
+  SpinYaw r;
+  for (double y : yaws) r.mean += y / kSpinStarts;
+  double sum2 = 0;
+  for (double y : yaws) sum2 += (y - r.mean) * (y - r.mean);
+  r.sd = std::sqrt(sum2 / (kSpinStarts - 1));
+  return r;
+}
+
+Metrics measure(const PhysicsConfig& config) {
+  const double dt = config.dt_s;
   Metrics m;
   {
     World w(crawler(), testing::flat(), config, testing::start_pose(-2));
@@ -52,24 +81,6 @@ Metrics measure(double dt) {
     m.flat_yaw = testing::yaw_of(w.X_WR());
     m.mean_normal_force = force / static_cast<double>(n);
     m.flat_contacts = count / static_cast<double>(n);
-  }
-  {
-    // One spin's yaw moves by up to 0.02 rad when its start moves by 1 mm and 0.01 rad (which
-    // of each piece's contact points the manifolds keep changes the skid friction's lever
-    // arms): a single spin cannot tell dt apart from chance. Compare the mean over perturbed
-    // starts instead.
-    std::vector<double> yaws;
-    for (int k = 0; k < kSpinStarts; ++k) {
-      World w(crawler(), testing::flat(), config, testing::start_pose(0.001 * k, 0, 0.01 * k));
-      w.set_velocity_command(0.0, 0.5);
-      w.advance(3.0);
-      yaws.push_back(testing::yaw_of(w.X_WR()) - 0.01 * k);
-    }
-    double sum = 0, sum2 = 0;
-    for (double y : yaws) sum += y;
-    m.spin_yaw = sum / kSpinStarts;
-    for (double y : yaws) sum2 += (y - m.spin_yaw) * (y - m.spin_yaw);
-    m.spin_yaw_sd = std::sqrt(sum2 / (kSpinStarts - 1));
   }
   {
     World w(crawler(), testing::ramp(core::deg_to_rad(25), 0.6, 0.5), config,
@@ -99,29 +110,35 @@ Metrics measure(double dt) {
   return m;
 }
 
-TEST(ConvergenceStudy, DtVersusHalfDt) {
-  std::printf("%-8s %-9s %-9s %-9s %-9s %-9s %-9s %-9s %-8s %-8s %-8s %-8s\n", "dt", "flat_x",
-              "flat_y", "spin_yaw", "spin_sd", "ramp_x", "ramp_z", "ramp_pit", "step_t", "force_N",
-              "contacts", "chassis_s");
-  std::vector<std::pair<double, Metrics>> rows;
-  // Every dt samples robot.yaml's 100 Hz flipper PD a whole number of steps (World refuses
-  // a PD rate the physics rate does not divide): 1/200 s is the coarsest such rate near the
-  // 1/240 s common in games.
-  for (double dt : {1.0 / 200, 1.0 / 500, 1.0 / 1000, 1.0 / 2000}) {
-    Metrics m = measure(dt);
-    rows.emplace_back(dt, m);
-    std::printf(
-        "1/%-6.0f %-9.4f %-9.4f %-9.4f %-9.4f %-9.4f %-9.4f %-9.4f %-8.3f %-8.1f %-8.2f %-8.3f\n",
-        1 / dt, m.flat_p.x(), m.flat_p.y(), m.spin_yaw, m.spin_yaw_sd, m.ramp_p.x(), m.ramp_p.z(),
-        m.ramp_pitch, m.step_time, m.mean_normal_force, m.flat_contacts, m.chassis_contact_s);
+// Every dt samples robot.yaml's 100 Hz flipper PD a whole number of steps (World refuses a PD
+// rate the physics rate does not divide): 1/200 s is the coarsest such rate near the 1/240 s
+// common in games.
+constexpr double kRates[] = {1.0 / 200, 1.0 / 500, 1.0 / 1000, 1.0 / 2000, 1.0 / 4000};
+/// The index of PhysicsConfig's default dt in kRates (the next one is half of it).
+size_t default_rate_row() {
+  for (size_t i = 0; i + 1 < std::size(kRates); ++i) {
+    if (std::abs(kRates[i] - PhysicsConfig{}.dt_s) < 1e-12) return i;
   }
-  // Tolerances for the default dt (1/1000) against 1/2000: position 1 cm, yaw and pitch
-  // 0.01 rad (0.6 deg; for the spin, of the mean over its starts), climb time 0.1 s, mean
-  // normal force 1 %, chassis contact time 0.1 s.
-  const Metrics& a = rows[2].second;
-  const Metrics& b = rows[3].second;
+  ADD_FAILURE() << "the default dt and its half are not among the study's rates";
+  return 0;
+}
+
+void print_header(const char* axis) {
+  std::printf("%-8s %-9s %-9s %-9s %-9s %-9s %-8s %-8s %-8s %-8s\n", axis, "flat_x", "flat_y",
+              "ramp_x", "ramp_z", "ramp_pit", "step_t", "force_N", "contacts", "chassis_s");
+}
+
+void print_row(const char* label, const Metrics& m) {
+  std::printf("%-8s %-9.4f %-9.4f %-9.4f %-9.4f %-9.4f %-8.3f %-8.1f %-8.2f %-8.3f\n", label,
+              m.flat_p.x(), m.flat_p.y(), m.ramp_p.x(), m.ramp_p.z(), m.ramp_pitch, m.step_time,
+              m.mean_normal_force, m.flat_contacts, m.chassis_contact_s);
+}
+
+/// The study's tolerances between a setting and its refinement (half the dt, or twice the
+/// solver iterations): position 1 cm, yaw and pitch 0.01 rad (0.6 deg), climb time 0.1 s, mean
+/// normal force 1 %, chassis contact time 0.1 s.
+void expect_converged(const Metrics& a, const Metrics& b) {
   EXPECT_LT((a.flat_p - b.flat_p).norm(), 0.01);
-  EXPECT_LT(std::abs(a.spin_yaw - b.spin_yaw), 0.01);
   EXPECT_LT((a.ramp_p - b.ramp_p).norm(), 0.01);
   EXPECT_LT(std::abs(a.ramp_pitch - b.ramp_pitch), 0.01);
   EXPECT_GT(a.step_time, 0);
@@ -129,6 +146,82 @@ TEST(ConvergenceStudy, DtVersusHalfDt) {
   EXPECT_LT(std::abs(a.step_time - b.step_time), 0.1);
   EXPECT_LT(std::abs(a.mean_normal_force - b.mean_normal_force), 0.01 * b.mean_normal_force);
   EXPECT_LT(std::abs(a.chassis_contact_s - b.chassis_contact_s), 0.1);
+}
+
+TEST(ConvergenceStudy, DtVersusHalfDt) {
+  print_header("dt");
+  std::vector<Metrics> rows;
+  for (double dt : kRates) {
+    PhysicsConfig config;
+    config.dt_s = dt;
+    rows.push_back(measure(config));
+    char label[16];
+    std::snprintf(label, sizeof label, "1/%.0f", 1 / dt);
+    print_row(label, rows.back());
+  }
+  // The default dt against half of it.
+  expect_converged(rows[default_rate_row()], rows[default_rate_row() + 1]);
+}
+
+TEST(ConvergenceStudy, SolverIterationsVersusTwice) {
+  // The same manoeuvres at the default dt with fewer and more sequential-impulse iterations:
+  // poses, climb times and forces agree at 10 iterations already. The skid turn needs more
+  // (SpinYawAcrossSolverIterations).
+  print_header("iters");
+  const int default_iterations = PhysicsConfig{}.solver_iterations;
+  std::vector<std::pair<int, Metrics>> rows;
+  for (int iterations : {10, 20, 30, default_iterations, 2 * default_iterations}) {
+    PhysicsConfig config;
+    config.solver_iterations = iterations;
+    rows.emplace_back(iterations, measure(config));
+    print_row(std::to_string(iterations).c_str(), rows.back().second);
+  }
+  // The default against twice as many.
+  expect_converged(rows[3].second, rows[4].second);
+}
+
+// The skid turn, on its own: its tolerance is also 0.01 rad, for the mean over kSpinStarts.
+void print_spin(const char* label, const SpinYaw& s) {
+  std::printf("%-8s spin yaw mean %.4f rad (standard error %.4f), sd over starts %.4f\n", label,
+              s.mean, s.standard_error(), s.sd);
+}
+
+TEST(ConvergenceStudy, SpinYawAcrossRates) {
+  // Measured at 128 starts: 0.5455, 0.5394, 0.5236, 0.5382 rad at 1/500, 1/1000, 1/2000,
+  // 1/4000 s (standard errors 0.0014-0.0025): no trend, and 1/1000 against 1/2000 differ by
+  // 0.016. The turn rests on ~24 contacts of one rigid body, a statically indeterminate
+  // support: how the weight is shared among them, and so the skid torque, is the solver's
+  // choice and depends on its history. With Bullet's warm-start factor at 1 instead of 0.85
+  // the spread between starts is smaller, but the rates still differ (0.4917, 0.4864, 0.4753
+  // at 1/500-1/2000) and the turn is 10 % slower.
+  std::vector<SpinYaw> rows;
+  for (double dt : kRates) {
+    PhysicsConfig config;
+    config.dt_s = dt;
+    rows.push_back(spin_yaw(config));
+    char label[16];
+    std::snprintf(label, sizeof label, "1/%.0f", 1 / dt);
+    print_spin(label, rows.back());
+  }
+  // The default dt against half of it.
+  EXPECT_LT(std::abs(rows[default_rate_row()].mean - rows[default_rate_row() + 1].mean), 0.01);
+}
+
+TEST(ConvergenceStudy, SpinYawAcrossSolverIterations) {
+  // Known to fail (issue 18): the skid turn does not converge with iterations. Measured at
+  // 1/1000 s and 128 starts: 0.5219, 0.5394, 0.5566 rad at 25, 50, 100 iterations (50 against
+  // 100: 0.017); at 32 starts, 0.480 at 10 and 0.518-0.522 at 15-30. The spread between starts
+  // grows with them (sd 0.016, 0.026, 0.036 rad).
+  const int default_iterations = PhysicsConfig{}.solver_iterations;
+  std::vector<SpinYaw> rows;
+  for (int iterations : {default_iterations / 2, default_iterations, 2 * default_iterations}) {
+    PhysicsConfig config;
+    config.solver_iterations = iterations;
+    rows.push_back(spin_yaw(config));
+    print_spin(std::to_string(iterations).c_str(), rows.back());
+  }
+  // The default against twice as many.
+  EXPECT_LT(std::abs(rows[1].mean - rows[2].mean), 0.01);
 }
 
 robot::RobotModel scaled_mass(double factor) {

@@ -13,7 +13,7 @@ PhysicsConfig read(const std::string& text) {
 
 TEST(PhysicsConfig, Defaults) {
   PhysicsConfig c = read("{}");
-  EXPECT_DOUBLE_EQ(c.dt_s, 1.0 / 1000);
+  EXPECT_DOUBLE_EQ(c.dt_s, 1.0 / 500);
   EXPECT_EQ(c.solver_iterations, 50);
   EXPECT_DOUBLE_EQ(c.belt_friction, 0.8);
   EXPECT_TRUE(c.belt_model);

@@ -338,7 +338,8 @@ TEST(World, AdvanceRefusesDurationsItCannotRun) {
 }
 
 TEST(World, RefusesAJointPdRateThatIsNotAWholeNumberOfSteps) {
-  PhysicsConfig config;  // 1000 Hz
+  PhysicsConfig config;
+  config.dt_s = 1.0 / 1000;
   robot::RobotModel model = crawler();
   model.config.joint_pd.rate_hz = 300;  // would sample every 3 steps, at 333 Hz
   try {
