@@ -128,6 +128,15 @@ HeightOracle::HeightOracle(const TerrainMesh& mesh, double cell_m) {
 
   fill_buckets(boxes, min_x_, min_y_, inv_cell_, nx_, ny_, kEdgeSlack + 1e-12, bucket_start_,
                bucket_facets_);
+  // Highest facet top first: a query stops at the first facet whose top is not above its best
+  // height so far, as none after it can raise it (the same maximum, fewer facets tested).
+  for (size_t bucket = 0; bucket + 1 < bucket_start_.size(); ++bucket) {
+    std::sort(bucket_facets_.begin() + bucket_start_[bucket],
+              bucket_facets_.begin() + bucket_start_[bucket + 1], [&](uint32_t a, uint32_t b) {
+                return facets_[a].z_hi != facets_[b].z_hi ? facets_[a].z_hi > facets_[b].z_hi
+                                                          : a < b;
+              });
+  }
 }
 
 double HeightOracle::height_at(double x, double y) const {
@@ -138,6 +147,7 @@ double HeightOracle::height_at(double x, double y) const {
   const size_t bucket = static_cast<size_t>(fy) * nx_ + static_cast<size_t>(fx);
   for (uint32_t k = bucket_start_[bucket]; k < bucket_start_[bucket + 1]; ++k) {
     const Facet& f = facets_[bucket_facets_[k]];
+    if (f.z_hi <= best) break;
     bool inside = true;
     for (const auto& e : f.edge) {
       if (e[0] * x + e[1] * y + e[2] < -kEdgeSlack) {

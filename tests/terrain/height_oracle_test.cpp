@@ -37,6 +37,47 @@ TEST(HeightOracle, HighestOfStackedBoxes) {
   EXPECT_DOUBLE_EQ(oracle.height_at(5, 5), 0.0);
 }
 
+// A query tests a bucket's facets from the highest top down and stops at the first top not
+// above what it has found: with 60 overlapping boxes of random heights in one bucket, every
+// answer is still the highest box over the point, and slopes whose tops rise above the boxes
+// (but not their surface where queried) do not end the search early.
+TEST(HeightOracle, TheHighestOfManyOverlappingFacetsInOneBucket) {
+  TerrainMesh mesh;
+  add_box(mesh, Vec3(-3, -3, -1), Vec3(3, 3, 0));
+  core::Rng rng(5);
+  struct Box {
+    double x0, y0, x1, y1, z;
+  };
+  std::vector<Box> boxes;
+  for (int k = 0; k < 60; ++k) {
+    const double x = rng.uniform(-2.5, 2.0), y = rng.uniform(-2.5, 2.0);
+    boxes.push_back(
+        {x, y, x + rng.uniform(0.1, 0.5), y + rng.uniform(0.1, 0.5), rng.uniform(0.01, 1)});
+    add_box(mesh, Vec3(boxes.back().x0, boxes.back().y0, -0.5),
+            Vec3(boxes.back().x1, boxes.back().y1, boxes.back().z));
+  }
+  // A ramp from 0 at x = -3 to 2 m at x = 3 along y in [2.5, 3]: its facets' tops are above
+  // every box, its surface at the query mostly below.
+  const size_t base = mesh.vertices_W.size();
+  mesh.vertices_W.insert(mesh.vertices_W.end(),
+                         {Vec3(-3, 2.5, 0), Vec3(3, 2.5, 2), Vec3(3, 3, 2), Vec3(-3, 3, 0)});
+  const auto b = static_cast<uint32_t>(base);
+  mesh.triangles.push_back({b, b + 1, b + 2});
+  mesh.triangles.push_back({b, b + 2, b + 3});
+  const HeightOracle one_bucket(mesh, 10.0);
+  for (int k = 0; k < 5000; ++k) {
+    const double x = rng.uniform(-3, 3), y = rng.uniform(-3, 3);
+    double expected = 0.0;
+    for (const Box& box : boxes) {
+      if (x >= box.x0 && x <= box.x1 && y >= box.y0 && y <= box.y1) {
+        expected = std::max(expected, box.z);
+      }
+    }
+    if (y >= 2.5) expected = std::max(expected, (x + 3) / 3);
+    ASSERT_NEAR(one_bucket.height_at(x, y), expected, 1e-12) << x << ", " << y;
+  }
+}
+
 TEST(HeightOracle, InclinedPlaneIsExact) {
   TerrainMesh mesh;
   const std::vector<double> xs = {0, 1, 2, 3};
