@@ -58,6 +58,9 @@ void BM_ClosedLoop(benchmark::State& state) {
   const batch::Trial trial =
       batch::make_trial(suite, {scenario, 0, batch::trial_id(c.scenario, 0), {}});
   const runner::SimulationRunner runner(suite_file.parent_path());
+  // A run loads the robot model once for all its trials; listing the trial's inputs loads it
+  // here, so the timed trial is one of a batch (the URDF's meshes took 7 % of a step trial).
+  benchmark::DoNotOptimize(runner.input_files(trial));
   double simulated_s = 0.0, cpu_s = 0.0;
   std::string outcome;
   for (auto _ : state) {
