@@ -143,10 +143,10 @@ void expect_stairs_driving_pitch(const TrialResult& r) {
     EXPECT_NEAR(-row->pitch_rad, M_PI / 4, core::deg_to_rad(5.0)) << "t = " << row->time_s;
   }
   // Measured (oracle): seed 1 keeps 44.7-45.9 deg over 12 driving rows (0.6 s); the 20
-  // perturbed trials of paper_robustness.yaml 44.0-48.9 deg, all in the band. The earlier,
-  // wider window (both pulleys on the flight, centre x in [1.10, 1.58]) held in 2 of 20
-  // (37.5-52.6 deg; seed 1: 39.7-48.9): every trial's lowest pitch, 37.5-40.4 deg, comes at
-  // x = 1.50 m with the rear flippers at -10 to -26 deg, pressed on the treads behind and
+  // perturbed trials of paper_robustness.yaml 44.2-49.0 deg at 1/500 s (44.0-48.9 at 1/1000 s), all
+  // in the band. The earlier, wider window (both pulleys on the flight, centre x in [1.10, 1.58])
+  // held in 2 of 20 (37.5-52.6 deg; seed 1: 39.7-48.9): every trial's lowest pitch, 37.5-40.4 deg,
+  // comes at x = 1.50 m with the rear flippers at -10 to -26 deg, pressed on the treads behind and
   // lifting the rear off the nosing line after the traversing stretch that the landing ahead
   // starts (Eq. 22 smoothing carries its lower pitch target ~0.5 s into driving mode); the
   // highest, 48.0-52.6 deg, at x = 1.18-1.22 m (or 1.40 m) with the rear flippers at +6 to
