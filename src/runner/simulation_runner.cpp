@@ -213,7 +213,7 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
   std::unique_ptr<sensors::MapSource> map_source =
       sensors::make_map_source(setup.map_source, lidar, [&oracle, &debris](double x, double y) {
         const double h = oracle.height_at(x, y);
-        return debris.empty() ? h : std::max(h, debris.height_at(x, y));
+        return debris.empty() ? h : debris.height_at(x, y, h);
       });
   sensors::Imu imu(setup.imu, imu_rng);
 

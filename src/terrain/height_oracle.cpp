@@ -177,7 +177,7 @@ void DebrisHeights::set_poses(const std::vector<core::Pose>& X_WP) {
     Piece& piece = pieces_[k];
     piece.vertices_W.resize(piece.vertices_P.size());
     piece.x0 = piece.y0 = std::numeric_limits<double>::infinity();
-    piece.x1 = piece.y1 = -std::numeric_limits<double>::infinity();
+    piece.x1 = piece.y1 = piece.z1 = -std::numeric_limits<double>::infinity();
     for (size_t i = 0; i < piece.vertices_P.size(); ++i) {
       const core::Vec3 v = X_WP[k] * piece.vertices_P[i];
       piece.vertices_W[i] = v;
@@ -185,6 +185,7 @@ void DebrisHeights::set_poses(const std::vector<core::Pose>& X_WP) {
       piece.x1 = std::max(piece.x1, v.x());
       piece.y0 = std::min(piece.y0, v.y());
       piece.y1 = std::max(piece.y1, v.y());
+      piece.z1 = std::max(piece.z1, v.z());
     }
   }
   // Cells of kDebrisCell_m over the finite boxes (a diverged piece's box is not finite; its
@@ -223,7 +224,15 @@ void DebrisHeights::set_poses(const std::vector<core::Pose>& X_WP) {
 }
 
 double DebrisHeights::height_at(double x, double y) const {
-  double best = -std::numeric_limits<double>::infinity();
+  return height_at(x, y, -std::numeric_limits<double>::infinity());
+}
+
+double DebrisHeights::height_at(double x, double y, double floor) const {
+  // A facet's height is a combination of its corners' with weights down to -1e-9 (the edge
+  // tolerance below), so it exceeds the piece's highest vertex by under 1e-8 m for pieces
+  // smaller than a metre: a piece whose top is that far below the best cannot raise it.
+  constexpr double kTopSlack_m = 1e-8;
+  double best = floor;
   const double fx = (x - grid_x0_) * grid_inv_cell_;
   const double fy = (y - grid_y0_) * grid_inv_cell_;
   // Outside the grid no box reaches (x, y); the boxes' own test below stays exact.
@@ -232,6 +241,7 @@ double DebrisHeights::height_at(double x, double y) const {
   for (uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
     const Piece& piece = pieces_[cell_pieces_[k]];
     if (x < piece.x0 || x > piece.x1 || y < piece.y0 || y > piece.y1) continue;
+    if (piece.z1 + kTopSlack_m <= best) continue;
     for (const auto& t : piece.triangles) {
       const core::Vec3& a = piece.vertices_W[t[0]];
       const core::Vec3& b = piece.vertices_W[t[1]];

@@ -65,6 +65,9 @@ class DebrisHeights {
   /// X_WP of every piece, in the order of the terrain's loose_pieces.
   void set_poses(const std::vector<core::Pose>& X_WP);
   double height_at(double x, double y) const;
+  /// The same with the height below the pieces (the static terrain's) known: max(floor,
+  /// height_at(x, y)), skipping every piece whose top is not above floor.
+  double height_at(double x, double y, double floor) const;
   bool empty() const { return pieces_.empty(); }
 
  private:
@@ -73,6 +76,7 @@ class DebrisHeights {
     std::vector<std::array<uint32_t, 3>> triangles;
     std::vector<core::Vec3> vertices_W;  // at the last set_poses()
     double x0 = 0, x1 = -1, y0 = 0, y1 = -1;
+    double z1 = -1;  // highest vertex
   };
   std::vector<Piece> pieces_;
   // A grid over the pieces' x-y boxes at the last set_poses(): the pieces whose box meets each

@@ -148,8 +148,9 @@ TEST(DebrisHeights, SeesEachLoosePieceWhereItIsNow) {
 }
 
 TEST(DebrisHeights, ManyPiecesAnswerAsEachAloneWouldAfterTheyMove) {
-  // The grid that picks a query's candidate pieces must not lose one: the height over any
-  // point is the highest of what each piece alone reports there, the boxes' edges included.
+  // The grid that picks a query's candidate pieces must not lose one, nor the skip of pieces
+  // whose top is below the best so far: the height over any point is the highest of what each
+  // piece alone reports there, the boxes' edges included.
   core::Rng rng(5);
   std::vector<LoosePiece> pieces;
   for (int k = 0; k < 300; ++k) {
@@ -188,6 +189,9 @@ TEST(DebrisHeights, ManyPiecesAnswerAsEachAloneWouldAfterTheyMove) {
       double expected = -std::numeric_limits<double>::infinity();
       for (const DebrisHeights& one : alone) expected = std::max(expected, one.height_at(x, y));
       ASSERT_EQ(all.height_at(x, y), expected) << "round " << round << " at " << x << ", " << y;
+      // With the ground's height known, pieces not above it are skipped: the same maximum.
+      const double floor = rng.uniform(-0.1, 0.4);
+      ASSERT_EQ(all.height_at(x, y, floor), std::max(floor, expected)) << "floor " << floor;
       hits += std::isfinite(expected);
     }
     EXPECT_GT(hits, 2500) << "round " << round;  // enough queries land on a piece
