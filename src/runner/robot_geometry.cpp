@@ -50,18 +50,13 @@ double horizontal_reach_m(const robot::RobotModel& model, const std::vector<core
   return reach;
 }
 
-batch::Region terrain_footprint(const terrain::TerrainMesh& mesh, double reach_m) {
+batch::Region terrain_footprint(const terrain::HeightOracle& oracle, double reach_m) {
   batch::Region region;
-  if (mesh.vertices_W.empty()) return region;
-  core::Vec3 lo = mesh.vertices_W.front(), hi = lo;
-  for (const core::Vec3& v : mesh.vertices_W) {
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-  }
-  region.x_min_m = lo.x() + reach_m;
-  region.x_max_m = hi.x() - reach_m;
-  region.y_min_m = lo.y() + reach_m;
-  region.y_max_m = hi.y() - reach_m;
+  if (oracle.empty()) return region;
+  region.x_min_m = oracle.min_x() + reach_m;
+  region.x_max_m = oracle.max_x() - reach_m;
+  region.y_min_m = oracle.min_y() + reach_m;
+  region.y_max_m = oracle.max_y() - reach_m;
   return region;
 }
 

@@ -10,7 +10,6 @@
 #include "robot/robot_model.hpp"
 #include "sensors/ray_scene.hpp"
 #include "terrain/height_oracle.hpp"
-#include "terrain/terrain_mesh.hpp"
 
 namespace crawlbench::runner {
 
@@ -33,9 +32,9 @@ double start_height(const terrain::HeightOracle& oracle, const robot::RobotModel
 double horizontal_reach_m(const robot::RobotModel& model, const std::vector<core::Pose>& X_RL);
 
 /// The x-y region in which an origin keeps a robot of horizontal reach `reach_m` over the
-/// terrain: the static mesh's x-y bounding box shrunk by `reach_m` on each side (loose pieces
-/// are not ground). Empty terrains give an unbounded region.
-batch::Region terrain_footprint(const terrain::TerrainMesh& mesh, double reach_m);
+/// terrain: the x-y bounds of the oracle's surface (the static mesh; loose pieces are not
+/// ground) shrunk by `reach_m` on each side. A terrain without surface gives an unbounded region.
+batch::Region terrain_footprint(const terrain::HeightOracle& oracle, double reach_m);
 
 /// The robot's links as meshes for the ray scene (in link frames), so the robot occludes itself.
 /// The LiDAR's own housing is left out (empty mesh): the sensor sits inside it.

@@ -231,7 +231,7 @@ TrialResult SimulationRunner::run(const Trial& trial, const TrialContext& contex
 
   MetricsConfig metrics_config = trial.metrics;
   metrics_config.robot_mass_kg = world.robot_mass_kg();
-  metrics_config.terrain_footprint = terrain_footprint(mesh, horizontal_reach_m(model, X_RL_all));
+  metrics_config.terrain_footprint = terrain_footprint(oracle, horizontal_reach_m(model, X_RL_all));
   MetricsObserver observer(trial.success, metrics_config, context.record_trajectory);
 
   // A controller that fails (an external child that exits, hangs or prints garbage, a plugin

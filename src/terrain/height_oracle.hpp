@@ -30,6 +30,8 @@ class HeightOracle {
   double max_x() const { return max_x_; }
   double max_y() const { return max_y_; }
   double cell_m() const { return cell_m_; }
+  /// No upward surface at all (the bounds above are then 0).
+  bool empty() const { return facets_.empty(); }
 
  private:
   // One non-vertical triangle: plane z = a x + b y + c, and its three edges as inward lines

@@ -59,11 +59,14 @@ TEST(RobotGeometry, TheTerrainFootprintKeepsTheWholeRobotOverTheGround) {
   EXPECT_GT(reach, k.l_b_m / 2 + k.l_f_m - 0.01);
   EXPECT_LT(reach, std::hypot(k.l_b_m / 2 + k.l_f_m + k.r_p_m, k.w_b_m / 2 + k.w_f_m) + 0.01);
 
-  const batch::Region region = terrain_footprint(level_ground(0.2, 3.0), reach);
-  EXPECT_DOUBLE_EQ(*region.x_min_m, -3.0 + reach);
-  EXPECT_DOUBLE_EQ(*region.x_max_m, 3.0 - reach);
-  EXPECT_DOUBLE_EQ(*region.y_min_m, -3.0 + reach);
-  EXPECT_DOUBLE_EQ(*region.y_max_m, 3.0 - reach);
+  const terrain::HeightOracle ground(level_ground(0.2, 3.0));
+  EXPECT_NEAR(ground.min_x(), -3.0, 1e-8);
+  EXPECT_NEAR(ground.max_y(), 3.0, 1e-8);
+  const batch::Region region = terrain_footprint(ground, reach);
+  EXPECT_DOUBLE_EQ(*region.x_min_m, ground.min_x() + reach);
+  EXPECT_DOUBLE_EQ(*region.x_max_m, ground.max_x() - reach);
+  EXPECT_DOUBLE_EQ(*region.y_min_m, ground.min_y() + reach);
+  EXPECT_DOUBLE_EQ(*region.y_max_m, ground.max_y() - reach);
   EXPECT_FALSE(region.z_min_m || region.z_max_m);
   // Every vertex of a robot whose origin is at the footprint's corner, at any heading, is over
   // the ground.
@@ -80,7 +83,7 @@ TEST(RobotGeometry, TheTerrainFootprintKeepsTheWholeRobotOverTheGround) {
       }
     }
   }
-  EXPECT_FALSE(terrain_footprint(terrain::TerrainMesh{}, reach).bounded());
+  EXPECT_FALSE(terrain_footprint(terrain::HeightOracle(terrain::TerrainMesh{}), reach).bounded());
 }
 
 TEST(RobotGeometry, CentreOfMassAndMapOriginFollowTheModel) {
