@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -123,6 +124,34 @@ size_t default_rate_row() {
   return 0;
 }
 
+/// `measure` at each of kRates, printing each row with `print` as it comes.
+template <class Measure, class Print>
+auto across_rates(Measure measure, Print print) {
+  std::vector<decltype(measure(PhysicsConfig{}))> rows;
+  for (double dt : kRates) {
+    PhysicsConfig config;
+    config.dt_s = dt;
+    rows.push_back(measure(config));
+    char label[16];
+    std::snprintf(label, sizeof label, "1/%.0f", 1 / dt);
+    print(label, rows.back());
+  }
+  return rows;
+}
+
+/// The same at the default dt for each solver iteration count.
+template <class Measure, class Print>
+auto across_iterations(std::initializer_list<int> counts, Measure measure, Print print) {
+  std::vector<decltype(measure(PhysicsConfig{}))> rows;
+  for (int iterations : counts) {
+    PhysicsConfig config;
+    config.solver_iterations = iterations;
+    rows.push_back(measure(config));
+    print(std::to_string(iterations).c_str(), rows.back());
+  }
+  return rows;
+}
+
 void print_header(const char* axis) {
   std::printf("%-8s %-9s %-9s %-9s %-9s %-9s %-8s %-8s %-8s %-8s\n", axis, "flat_x", "flat_y",
               "ramp_x", "ramp_z", "ramp_pit", "step_t", "force_N", "contacts", "chassis_s");
@@ -150,15 +179,7 @@ void expect_converged(const Metrics& a, const Metrics& b) {
 
 TEST(ConvergenceStudy, DtVersusHalfDt) {
   print_header("dt");
-  std::vector<Metrics> rows;
-  for (double dt : kRates) {
-    PhysicsConfig config;
-    config.dt_s = dt;
-    rows.push_back(measure(config));
-    char label[16];
-    std::snprintf(label, sizeof label, "1/%.0f", 1 / dt);
-    print_row(label, rows.back());
-  }
+  const std::vector<Metrics> rows = across_rates(measure, print_row);
   // The default dt against half of it.
   expect_converged(rows[default_rate_row()], rows[default_rate_row() + 1]);
 }
@@ -169,15 +190,10 @@ TEST(ConvergenceStudy, SolverIterationsVersusTwice) {
   // (SpinYawAcrossSolverIterations).
   print_header("iters");
   const int default_iterations = PhysicsConfig{}.solver_iterations;
-  std::vector<std::pair<int, Metrics>> rows;
-  for (int iterations : {10, 20, 30, default_iterations, 2 * default_iterations}) {
-    PhysicsConfig config;
-    config.solver_iterations = iterations;
-    rows.emplace_back(iterations, measure(config));
-    print_row(std::to_string(iterations).c_str(), rows.back().second);
-  }
+  const std::vector<Metrics> rows = across_iterations(
+      {10, 20, 30, default_iterations, 2 * default_iterations}, measure, print_row);
   // The default against twice as many.
-  expect_converged(rows[3].second, rows[4].second);
+  expect_converged(rows[3], rows[4]);
 }
 
 // The skid turn, on its own: its tolerance is also 0.01 rad, for the mean over kSpinStarts.
@@ -194,15 +210,7 @@ TEST(ConvergenceStudy, SpinYawAcrossRates) {
   // choice and depends on its history. With Bullet's warm-start factor at 1 instead of 0.85
   // the spread between starts is smaller, but the rates still differ (0.4917, 0.4864, 0.4753
   // at 1/500-1/2000) and the turn is 10 % slower.
-  std::vector<SpinYaw> rows;
-  for (double dt : kRates) {
-    PhysicsConfig config;
-    config.dt_s = dt;
-    rows.push_back(spin_yaw(config));
-    char label[16];
-    std::snprintf(label, sizeof label, "1/%.0f", 1 / dt);
-    print_spin(label, rows.back());
-  }
+  const std::vector<SpinYaw> rows = across_rates(spin_yaw, print_spin);
   // The default dt against half of it.
   EXPECT_LT(std::abs(rows[default_rate_row()].mean - rows[default_rate_row() + 1].mean), 0.01);
 }
@@ -213,13 +221,8 @@ TEST(ConvergenceStudy, SpinYawAcrossSolverIterations) {
   // 100: 0.017); at 32 starts, 0.480 at 10 and 0.518-0.522 at 15-30. The spread between starts
   // grows with them (sd 0.016, 0.026, 0.036 rad).
   const int default_iterations = PhysicsConfig{}.solver_iterations;
-  std::vector<SpinYaw> rows;
-  for (int iterations : {default_iterations / 2, default_iterations, 2 * default_iterations}) {
-    PhysicsConfig config;
-    config.solver_iterations = iterations;
-    rows.push_back(spin_yaw(config));
-    print_spin(std::to_string(iterations).c_str(), rows.back());
-  }
+  const std::vector<SpinYaw> rows = across_iterations(
+      {default_iterations / 2, default_iterations, 2 * default_iterations}, spin_yaw, print_spin);
   // The default against twice as many.
   EXPECT_LT(std::abs(rows[1].mean - rows[2].mean), 0.01);
 }
