@@ -113,8 +113,8 @@ Metrics measure(const PhysicsConfig& config) {
 
 // Every dt samples robot.yaml's 100 Hz flipper PD a whole number of steps (World refuses a PD
 // rate the physics rate does not divide): 1/200 s is the coarsest such rate near the 1/240 s
-// common in games.
-constexpr double kRates[] = {1.0 / 200, 1.0 / 500, 1.0 / 1000, 1.0 / 2000, 1.0 / 4000};
+// common in games (the default is 1/500 s: see src/sim/README.md for why not 1/200).
+constexpr double kRates[] = {1.0 / 200, 1.0 / 400, 1.0 / 500, 1.0 / 1000, 1.0 / 2000, 1.0 / 4000};
 /// The index of PhysicsConfig's default dt in kRates (the next one is half of it).
 size_t default_rate_row() {
   for (size_t i = 0; i + 1 < std::size(kRates); ++i) {
@@ -203,13 +203,13 @@ void print_spin(const char* label, const SpinYaw& s) {
 }
 
 TEST(ConvergenceStudy, SpinYawAcrossRates) {
-  // Measured at 128 starts: 0.5455, 0.5394, 0.5236, 0.5382 rad at 1/500, 1/1000, 1/2000,
-  // 1/4000 s (standard errors 0.0014-0.0025): no trend, and 1/1000 against 1/2000 differ by
-  // 0.016. The turn rests on ~24 contacts of one rigid body, a statically indeterminate
-  // support: how the weight is shared among them, and so the skid torque, is the solver's
-  // choice and depends on its history. With Bullet's warm-start factor at 1 instead of 0.85
-  // the spread between starts is smaller, but the rates still differ (0.4917, 0.4864, 0.4753
-  // at 1/500-1/2000) and the turn is 10 % slower.
+  // Measured at 128 starts: 0.5455, 0.5528, 0.5455, 0.5394, 0.5236, 0.5382 rad at 1/200,
+  // 1/400, 1/500, 1/1000, 1/2000, 1/4000 s (standard errors 0.0014-0.0029): no trend, and
+  // 1/1000 against 1/2000 differ by 0.016. The turn rests on ~24 contacts of one rigid body, a
+  // statically indeterminate support: how the weight is shared among them, and so the skid torque,
+  // is the solver's choice and depends on its history. With Bullet's warm-start factor at 1 instead
+  // of 0.85 the spread between starts is smaller, but the rates still differ (0.4917, 0.4864,
+  // 0.4753 at 1/500-1/2000) and the turn is 10 % slower.
   const std::vector<SpinYaw> rows = across_rates(spin_yaw, print_spin);
   // The default dt against half of it.
   EXPECT_LT(std::abs(rows[default_rate_row()].mean - rows[default_rate_row() + 1].mean), 0.01);
