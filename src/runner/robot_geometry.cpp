@@ -17,19 +17,25 @@ robot::RobotModel scaled_model(const robot::RobotModel& model, double mass_scale
   return scaled;
 }
 
+std::vector<core::Vec3> collision_vertices_R(const robot::RobotModel& model,
+                                             const std::vector<core::Pose>& X_RL) {
+  std::vector<core::Vec3> vertices_R;
+  for (size_t i = 0; i < model.links.size(); ++i) {
+    for (const robot::CollisionShape& shape : model.links[i].collisions) {
+      for (const core::Vec3& p_L : shape.vertices_L) vertices_R.push_back(X_RL[i] * p_L);
+    }
+  }
+  return vertices_R;
+}
+
 double start_height(const terrain::HeightOracle& oracle, const robot::RobotModel& model,
                     const std::vector<core::Pose>& X_RL, double x, double y, double yaw) {
   const core::Mat3 R_WR = core::rot_z(yaw);
   double z = -std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < model.links.size(); ++i) {
-    for (const robot::CollisionShape& shape : model.links[i].collisions) {
-      for (const core::Vec3& p_L : shape.vertices_L) {
-        const core::Vec3 p_R = X_RL[i] * p_L;
-        const core::Vec3 offset_W = R_WR * p_R;
-        const double ground = oracle.height_at(x + offset_W.x(), y + offset_W.y());
-        if (std::isfinite(ground)) z = std::max(z, ground - offset_W.z());
-      }
-    }
+  for (const core::Vec3& p_R : collision_vertices_R(model, X_RL)) {
+    const core::Vec3 offset_W = R_WR * p_R;
+    const double ground = oracle.height_at(x + offset_W.x(), y + offset_W.y());
+    if (std::isfinite(ground)) z = std::max(z, ground - offset_W.z());
   }
   if (!std::isfinite(z)) {
     throw core::InputError("the start position (" + std::to_string(x) + ", " + std::to_string(y) +
@@ -40,12 +46,8 @@ double start_height(const terrain::HeightOracle& oracle, const robot::RobotModel
 
 double horizontal_reach_m(const robot::RobotModel& model, const std::vector<core::Pose>& X_RL) {
   double reach = 0.0;
-  for (size_t i = 0; i < model.links.size(); ++i) {
-    for (const robot::CollisionShape& shape : model.links[i].collisions) {
-      for (const core::Vec3& p_L : shape.vertices_L) {
-        reach = std::max(reach, (X_RL[i] * p_L).head<2>().norm());
-      }
-    }
+  for (const core::Vec3& p_R : collision_vertices_R(model, X_RL)) {
+    reach = std::max(reach, p_R.head<2>().norm());
   }
   return reach;
 }

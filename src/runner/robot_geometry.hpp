@@ -19,6 +19,11 @@ robot::RobotModel scaled_model(const robot::RobotModel& model, double mass_scale
 /// The gap left under the lowest vertex at the start, m: the robot settles without a drop.
 inline constexpr double kStartSettleGap_m = 0.004;
 
+/// Every vertex of every collision shape in R, with the links at `X_RL` (link by link, as
+/// RobotModel::links and each link's collisions list them).
+std::vector<core::Vec3> collision_vertices_R(const robot::RobotModel& model,
+                                             const std::vector<core::Pose>& X_RL);
+
 /// Height of the robot's origin for a start pose at (x, y, yaw) with the links at `X_RL`: the
 /// lowest height at which no vertex of any collision shape is below the terrain under it, plus
 /// kStartSettleGap_m. Taking every vertex (flipper tips included) means a start next to an

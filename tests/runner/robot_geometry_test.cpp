@@ -70,17 +70,14 @@ TEST(RobotGeometry, TheTerrainFootprintKeepsTheWholeRobotOverTheGround) {
   EXPECT_FALSE(region.z_min_m || region.z_max_m);
   // Every vertex of a robot whose origin is at the footprint's corner, at any heading, is over
   // the ground.
+  const std::vector<core::Vec3> vertices_R = collision_vertices_R(model, X_RL);
   for (double yaw = 0; yaw < 6.3; yaw += 0.1) {
     const core::Pose X_WR =
         core::make_pose(core::Vec3(*region.x_max_m, *region.y_min_m, 0.3), 0, 0, yaw);
-    for (size_t i = 0; i < model.links.size(); ++i) {
-      for (const robot::CollisionShape& shape : model.links[i].collisions) {
-        for (const core::Vec3& p_L : shape.vertices_L) {
-          const core::Vec3 p_W = X_WR * (X_RL[i] * p_L);
-          EXPECT_LE(std::abs(p_W.x()), 3.0 + 1e-9);
-          EXPECT_LE(std::abs(p_W.y()), 3.0 + 1e-9);
-        }
-      }
+    for (const core::Vec3& p_R : vertices_R) {
+      const core::Vec3 p_W = X_WR * p_R;
+      EXPECT_LE(std::abs(p_W.x()), 3.0 + 1e-9);
+      EXPECT_LE(std::abs(p_W.y()), 3.0 + 1e-9);
     }
   }
   EXPECT_FALSE(terrain_footprint(terrain::HeightOracle(terrain::TerrainMesh{}), reach).bounded());

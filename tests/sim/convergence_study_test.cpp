@@ -1,7 +1,8 @@
 // Slow studies (ctest -L slow): the convergence studies (dt vs dt/2, and solver iterations vs
 // twice as many) that chose PhysicsConfig::dt_s and solver_iterations, and the robustness of the
-// step verdicts (lowest height at which flat flippers fail, at dt and dt/2 and under small friction
-// and mass changes).
+// step verdicts (0.30 and 0.40 m never climbed with flat flippers, the scripted 0.20 m climb, at dt
+// and dt/2 and under small friction and mass changes; the lowest step flat flippers fail is
+// printed, not compared: it is chaotic, src/sim/README.md).
 #include <gtest/gtest.h>
 
 #include <cmath>
