@@ -66,6 +66,9 @@ endif()
 add_library(crawlbench_options INTERFACE)
 target_compile_options(crawlbench_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
                                                     -Wno-unused-parameter)
+# sqrt() and the like without errno: the same values, but no branch to a libm call on every
+# square root (and loops with one can then be vectorised). Nothing here reads errno after math.
+target_compile_options(crawlbench_options INTERFACE -fno-math-errno)
 if(CRAWLBENCH_WERROR)
   target_compile_options(crawlbench_options INTERFACE -Werror)
 endif()

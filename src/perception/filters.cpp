@@ -12,23 +12,29 @@ namespace {
 
 constexpr double kMinusInf = -std::numeric_limits<double>::infinity();
 
-/// Weighted sum along x (axis 0) or y (axis 1) over ±half cells, clipped at the border.
+/// Weighted sum along x (axis 0) or y (axis 1) over ±half cells, clipped at the border. Every
+/// cell adds its terms in the order of m, from −half up, starting from 0 (as a loop over the
+/// window would), so the sums are the same to the last bit; the loop over m runs outside the
+/// loop over cells, which then reads and writes contiguous memory.
 LayerData convolve_axis(const LayerData& in, const std::vector<double>& weights, int axis) {
   const int half = static_cast<int>(weights.size() / 2);
   const int n_x = static_cast<int>(in.rows());
   const int n_y = static_cast<int>(in.cols());
   LayerData out = LayerData::Zero(n_x, n_y);
   for (int j = 0; j < n_y; ++j) {
-    for (int i = 0; i < n_x; ++i) {
-      double sum = 0.0;
-      const int c = axis == 0 ? i : j;
-      const int n = axis == 0 ? n_x : n_y;
-      const int lo = std::max(-half, -c);
-      const int hi = std::min(half, n - 1 - c);
-      for (int m = lo; m <= hi; ++m) {
-        sum += weights[m + half] * (axis == 0 ? in(i + m, j) : in(i, j + m));
+    double* to = &out(0, j);
+    for (int m = -half; m <= half; ++m) {
+      const double w = weights[static_cast<size_t>(m + half)];
+      if (axis == 0) {
+        // Cell i takes in(i + m, j) where 0 <= i + m < n_x.
+        const int i_lo = std::max(0, -m), i_hi = std::min(n_x, n_x - m);
+        const double* from = &in(0, j) + m;
+        for (int i = i_lo; i < i_hi; ++i) to[i] += w * from[i];
+      } else {
+        if (j + m < 0 || j + m >= n_y) continue;
+        const double* from = &in(0, j + m);
+        for (int i = 0; i < n_x; ++i) to[i] += w * from[i];
       }
-      out(i, j) = sum;
     }
   }
   return out;
@@ -41,29 +47,74 @@ std::vector<double> gaussian_weights(int k, double sigma) {
   return w;
 }
 
-/// Max along one axis over ±half cells, ignoring NaN (which compares false).
+/// Max along one axis over ±half cells, ignoring NaN; NaN where the window holds nothing else.
+/// A sliding window in the form of van Herk and Gil–Werman (maxima of blocks of 2·half+1 cells
+/// from either end): three comparisons a cell whatever the window. A maximum is exact, so this
+/// equals comparing every cell of the window.
 LayerData max_axis(const LayerData& in, int half, int axis) {
   const int n_x = static_cast<int>(in.rows());
   const int n_y = static_cast<int>(in.cols());
+  const int n = axis == 0 ? n_x : n_y;  // cells along the axis
+  const int lines = axis == 0 ? n_y : n_x;
+  const Eigen::Index step = axis == 0 ? 1 : n_x;
+  const int block = 2 * half + 1;
   LayerData out(n_x, n_y);
-  for (int j = 0; j < n_y; ++j) {
-    for (int i = 0; i < n_x; ++i) {
-      double best = kMinusInf;
-      bool any = false;
-      const int c = axis == 0 ? i : j;
-      const int n = axis == 0 ? n_x : n_y;
-      const int lo = std::max(-half, -c);
-      const int hi = std::min(half, n - 1 - c);
-      for (int m = lo; m <= hi; ++m) {
-        const double v = axis == 0 ? in(i + m, j) : in(i, j + m);
-        if (std::isnan(v)) continue;
-        any = true;
-        best = std::max(best, v);
+  // Per line: NaN read as −∞, with a count of the cells that hold a value.
+  std::vector<double> value(static_cast<size_t>(n)), from_start(value.size()),
+      from_end(value.size());
+  std::vector<int> valid_before(value.size() + 1), block_start(value.size());
+  for (int c = 0; c < n; ++c) block_start[static_cast<size_t>(c)] = c - c % block;
+  for (int line = 0; line < lines; ++line) {
+    const double* first = axis == 0 ? &in(0, line) : &in(line, 0);
+    double* out_first = axis == 0 ? &out(0, line) : &out(line, 0);
+    valid_before[0] = 0;
+    for (size_t k = 0; k < value.size(); ++k) {
+      const double v = first[static_cast<Eigen::Index>(k) * step];
+      const bool valid = !std::isnan(v);
+      value[k] = valid ? v : kMinusInf;
+      valid_before[k + 1] = valid_before[k] + valid;
+      from_start[k] =
+          block_start[k] == static_cast<int>(k) ? value[k] : std::max(from_start[k - 1], value[k]);
+    }
+    for (size_t k = value.size(); k-- > 0;) {
+      const bool last_of_block =
+          k + 1 == value.size() || block_start[k + 1] == static_cast<int>(k) + 1;
+      from_end[k] = last_of_block ? value[k] : std::max(from_end[k + 1], value[k]);
+    }
+    for (int c = 0; c < n; ++c) {
+      const size_t lo = static_cast<size_t>(std::max(0, c - half));
+      const size_t hi = static_cast<size_t>(std::min(n - 1, c + half));
+      // A window of at most `block` cells lies in one block, starting at its first cell or
+      // ending at its last (or at the line's end), or spans two blocks.
+      double best;
+      if (block_start[lo] != block_start[hi]) {
+        best = std::max(from_end[lo], from_start[hi]);
+      } else {
+        best = block_start[lo] == static_cast<int>(lo) ? from_start[hi] : from_end[lo];
       }
-      out(i, j) = any ? best : kNoData;
+      const bool any = valid_before[hi + 1] > valid_before[lo];
+      out_first[static_cast<Eigen::Index>(c) * step] = any ? best : kNoData;
     }
   }
   return out;
+}
+
+/// Orders a pair: the smaller first.
+void order(double& a, double& b) {
+  const double lo = std::min(a, b), hi = std::max(a, b);
+  a = lo;
+  b = hi;
+}
+
+/// The middle one of nine values, by the 19 exchanges of Paeth's median network (without the
+/// branches of a sort; checked against sorting for every order of nine values).
+double median_of_nine(double* p) {
+  order(p[1], p[2]), order(p[4], p[5]), order(p[7], p[8]), order(p[0], p[1]);
+  order(p[3], p[4]), order(p[6], p[7]), order(p[1], p[2]), order(p[4], p[5]);
+  order(p[7], p[8]), order(p[0], p[3]), order(p[5], p[8]), order(p[4], p[7]);
+  order(p[3], p[6]), order(p[1], p[4]), order(p[2], p[5]), order(p[4], p[7]);
+  order(p[4], p[2]), order(p[6], p[4]), order(p[4], p[2]);
+  return p[4];
 }
 
 }  // namespace
@@ -74,28 +125,49 @@ LayerData median_filter(const LayerData& h, int k) {
   const int n_x = static_cast<int>(h.rows());
   const int n_y = static_cast<int>(h.cols());
   LayerData out(n_x, n_y);
-  std::vector<double> window;
-  window.reserve(static_cast<size_t>(k) * k);
+  std::vector<double> window(static_cast<size_t>(k) * k);
   for (int j = 0; j < n_y; ++j) {
+    const int dj_lo = std::max(-half, -j), dj_hi = std::min(half, n_y - 1 - j);
     for (int i = 0; i < n_x; ++i) {
-      window.clear();
-      for (int dj = std::max(-half, -j); dj <= std::min(half, n_y - 1 - j); ++dj) {
-        for (int di = std::max(-half, -i); di <= std::min(half, n_x - 1 - i); ++di) {
-          const double v = h(i + di, j + dj);
-          if (std::isfinite(v)) window.push_back(v);
+      const int di_lo = std::max(-half, -i), di_hi = std::min(half, n_x - 1 - i);
+      size_t count = 0;
+      for (int dj = dj_lo; dj <= dj_hi; ++dj) {
+        const double* column = &h(i, j + dj);
+        for (int di = di_lo; di <= di_hi; ++di) {
+          const double v = column[di];
+          if (std::isfinite(v)) window[count++] = v;
         }
       }
-      if (window.empty()) {
+      if (count == 0) {
         out(i, j) = kNoData;
         continue;
       }
-      const size_t mid = window.size() / 2;
-      std::nth_element(window.begin(), window.begin() + mid, window.end());
-      double value = window[mid];
-      if (window.size() % 2 == 0) {
-        const double lower = *std::max_element(window.begin(), window.begin() + mid);
-        value = 0.5 * (value + lower);
+      // The middle value (and the one below it) of the sorted window; a window of a few cells
+      // is sorted faster by insertion than selected by nth_element.
+      const size_t mid = count / 2;
+      double lower, value;
+      if (count == 9) {  // a full 3 × 3 window: most cells
+        out(i, j) = median_of_nine(window.data());
+        continue;
       }
+      if (count <= 25) {
+        for (size_t a = 1; a < count; ++a) {
+          const double key = window[a];
+          size_t hole = a;
+          for (; hole > 0 && window[hole - 1] > key; --hole) window[hole] = window[hole - 1];
+          window[hole] = key;
+        }
+        value = window[mid];
+        lower = mid > 0 ? window[mid - 1] : value;
+      } else {
+        const auto end = window.begin() + static_cast<std::ptrdiff_t>(count);
+        std::nth_element(window.begin(), window.begin() + static_cast<std::ptrdiff_t>(mid), end);
+        value = window[mid];
+        lower = mid > 0 ? *std::max_element(window.begin(),
+                                            window.begin() + static_cast<std::ptrdiff_t>(mid))
+                        : value;
+      }
+      if (count % 2 == 0) value = 0.5 * (value + lower);
       out(i, j) = value;
     }
   }

@@ -37,6 +37,14 @@ std::vector<core::Vec3> voxelize(const std::vector<core::Vec3>& points_B, double
   return out;
 }
 
+VoxelGrid::VoxelGrid(double voxel_m, double extent_x_m, double extent_y_m)
+    : voxel_m_(voxel_m),
+      inv_voxel_m_(1.0 / voxel_m),
+      half_x_(static_cast<int>(std::ceil(extent_x_m / voxel_m))),
+      half_y_(static_cast<int>(std::ceil(extent_y_m / voxel_m))),
+      side_x_(2 * half_x_ + 1),
+      side_y_(2 * half_y_ + 1) {}
+
 void voxelize(const std::vector<core::Vec3>& points_B, double voxel_m, double extent_m,
               VoxelWorkspace& ws, std::vector<core::Vec3>& out) {
   out.clear();
@@ -44,31 +52,32 @@ void voxelize(const std::vector<core::Vec3>& points_B, double voxel_m, double ex
     out = points_B;
     return;
   }
-  const int half = static_cast<int>(std::ceil(extent_m / voxel_m));
-  const int side = 2 * half + 1;
-  const size_t n_columns = static_cast<size_t>(side) * side;
+  const VoxelGrid grid(voxel_m, extent_m, extent_m);
+  ws.column_of.resize(points_B.size());
+  ws.level_of.resize(points_B.size());
+  for (size_t k = 0; k < points_B.size(); ++k) {
+    if (!grid.locate(points_B[k], ws.column_of[k], ws.level_of[k])) {
+      ws.column_of[k] = VoxelWorkspace::kOutside;
+    }
+  }
+  voxelize_located(points_B, grid, ws, out);
+}
+
+void voxelize_located(const std::vector<core::Vec3>& points_B, const VoxelGrid& grid,
+                      VoxelWorkspace& ws, std::vector<core::Vec3>& out) {
+  out.clear();
+  const size_t n_columns = grid.column_count();
   // Counting sort by (x, y) column.
-  ws.column_of.assign(points_B.size(), UINT32_MAX);
   ws.start.assign(n_columns + 1, 0);
   for (size_t k = 0; k < points_B.size(); ++k) {
-    const core::Vec3& p = points_B[k];
-    // In doubles first: a point far away (or not finite) must not reach an int cast.
-    const double fx = std::floor(p.x() / voxel_m + 0.5) + half;
-    const double fy = std::floor(p.y() / voxel_m + 0.5) + half;
-    if (!(fx >= 0 && fx < side && fy >= 0 && fy < side) || !(std::abs(p.z() / voxel_m) < 1e15)) {
-      continue;  // outside the extent, or a z no voxel index can hold (NaN, inf)
-    }
-    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
-    ws.column_of[k] = static_cast<uint32_t>(ix * side + iy);
-    ++ws.start[ws.column_of[k] + 1];
+    if (ws.column_of[k] != VoxelWorkspace::kOutside) ++ws.start[ws.column_of[k] + 1];
   }
   for (size_t c = 0; c < n_columns; ++c) ws.start[c + 1] += ws.start[c];
   ws.sorted.resize(ws.start[n_columns]);
   ws.fill.assign(ws.start.begin(), ws.start.end() - 1);
   for (size_t k = 0; k < points_B.size(); ++k) {
-    if (ws.column_of[k] == UINT32_MAX) continue;
-    const int64_t iz = static_cast<int64_t>(std::floor(points_B[k].z() / voxel_m + 0.5));
-    ws.sorted[ws.fill[ws.column_of[k]]++] = {iz, static_cast<uint32_t>(k)};
+    if (ws.column_of[k] == VoxelWorkspace::kOutside) continue;
+    ws.sorted[ws.fill[ws.column_of[k]]++] = {ws.level_of[k], static_cast<uint32_t>(k)};
   }
   for (size_t c = 0; c < n_columns; ++c) {
     const auto begin = ws.sorted.begin() + ws.start[c];
@@ -92,7 +101,9 @@ void voxelize(const std::vector<core::Vec3>& points_B, double voxel_m, double ex
         sum += points_B[run_end->second];
         ++run_end;
       }
-      out.push_back(sum / static_cast<double>(run_end - run));
+      // x / 1 is x to the bit, so a voxel of one point skips the three divisions.
+      out.push_back(run_end - run == 1 ? sum
+                                       : core::Vec3(sum / static_cast<double>(run_end - run)));
       run = run_end;
     }
   }
@@ -100,8 +111,15 @@ void voxelize(const std::vector<core::Vec3>& points_B, double voxel_m, double ex
 
 LayerData dilated_elevation(const GridGeometry& geometry, const std::vector<core::Vec3>& points_B,
                             const DilationShape& shape) {
+  DilationWorkspace workspace;
+  return dilated_elevation(geometry, points_B, shape, workspace);
+}
+
+LayerData dilated_elevation(const GridGeometry& geometry, const std::vector<core::Vec3>& points_B,
+                            const DilationShape& shape, DilationWorkspace& ws) {
   constexpr double kUnreached = -std::numeric_limits<double>::infinity();
   const double a = geometry.resolution();
+  const double inv_a = 1.0 / a;
   const double half_cell = 0.5 * a;
   const double r = shape.radius_m;
   const double r2 = r * r;
@@ -109,58 +127,73 @@ LayerData dilated_elevation(const GridGeometry& geometry, const std::vector<core
   const int n_x = geometry.size_x();
   const int n_y = geometry.size_y();
   const int c_x = (n_x - 1) / 2, c_y = (n_y - 1) / 2;
+  ws.cell_x.resize(static_cast<size_t>(n_x));
+  for (int i = 0; i < n_x; ++i) ws.cell_x[static_cast<size_t>(i)] = geometry.cell_x(i);
   // Eq. 1's height over a cell depends on dx alone, and in y a cylinder reaches a contiguous
   // run of rows. So each point writes its column heights once, into the row where its run
   // starts, in a layer per run length; a maximum over each run then gives every cell the
   // maximum over exactly the points that reach it, as writing every cell of every run would.
   // A maximum is exact, so the map is the same to the last bit (tests/perception:
   // DilatedElevation.SameToTheLastBitAsWritingEveryCell), at a third of the writes.
-  std::vector<LayerData> run_starts(static_cast<size_t>(n_y) + 1);  // by run length
+  ws.run_starts.resize(static_cast<size_t>(n_y) + 1);  // by run length
+  ws.used.assign(static_cast<size_t>(n_y) + 1, 0);
   auto reaches_row = [&](const core::Vec3& m, int j) {
     // y: the cylinder spans [m_y − w_f/2, m_y + w_f/2]; it reaches the footprint when the
     // distance from m_y to it is at most w_f/2.
     return !(std::max(0.0, std::abs(geometry.cell_y(j) - m.y()) - half_cell) > half_w);
   };
+  // The candidate cells' bounds only need to hold every cell the exact tests below accept, so
+  // they multiply by 1/α (within 1e-15 cells of dividing) and keep a slack of 1e-9 cells; an
+  // offset of 2^20 cells makes the truncating cast a floor for any map.
+  constexpr double kOffset = 1048576.0;
+  const int offset = static_cast<int>(kOffset);
+  auto floor_cells = [&](double t) { return static_cast<int>(t + kOffset) - offset; };
+  auto ceil_cells = [&](double t) { return -floor_cells(-t); };
   // voxelize() leaves each voxel column's points in ascending z: walking backwards meets the
   // highest first, and a lower point can then often be skipped cell by cell without its square
   // root (below).
   for (auto it = points_B.rbegin(); it != points_B.rend(); ++it) {
     const core::Vec3& m = *it;
+    if (!(std::abs(m.x()) < 0.5 * kOffset * a && std::abs(m.y()) < 0.5 * kOffset * a)) {
+      continue;  // no cell of a map of fewer than 2^20 cells lies this far (or NaN)
+    }
     // The cells whose footprint comes within r_p (x) and w_f/2 (y) of the point, with a slack
     // of 1e-9 cells; the exact test of each row and column follows.
-    const int i_lo =
-        std::max(0, static_cast<int>(std::ceil((m.x() - r - half_cell) / a - 1e-9)) + c_x);
-    const int i_hi =
-        std::min(n_x - 1, static_cast<int>(std::floor((m.x() + r + half_cell) / a + 1e-9)) + c_x);
-    int j_lo =
-        std::max(0, static_cast<int>(std::ceil((m.y() - half_w - half_cell) / a - 1e-9)) + c_y);
-    int j_hi = std::min(
-        n_y - 1, static_cast<int>(std::floor((m.y() + half_w + half_cell) / a + 1e-9)) + c_y);
+    const int i_lo = std::max(0, ceil_cells((m.x() - r - half_cell) * inv_a - 1e-9) + c_x);
+    const int i_hi = std::min(n_x - 1, floor_cells((m.x() + r + half_cell) * inv_a + 1e-9) + c_x);
+    int j_lo = std::max(0, ceil_cells((m.y() - half_w - half_cell) * inv_a - 1e-9) + c_y);
+    int j_hi = std::min(n_y - 1, floor_cells((m.y() + half_w + half_cell) * inv_a + 1e-9) + c_y);
     // The distance to a row's footprint grows away from m_y, so the rows reached are a run.
     while (j_lo <= j_hi && !reaches_row(m, j_lo)) ++j_lo;
     while (j_hi >= j_lo && !reaches_row(m, j_hi)) --j_hi;
     if (i_lo > i_hi || j_lo > j_hi) continue;
-    const int n_i = i_hi - i_lo + 1;
-    LayerData& starts = run_starts[static_cast<size_t>(j_hi - j_lo + 1)];
-    if (starts.size() == 0) starts = LayerData::Constant(n_x, n_y, kUnreached);
-    double* start_column = &starts(i_lo, j_lo);  // column-major: i runs contiguously
+    const size_t length = static_cast<size_t>(j_hi - j_lo + 1);
+    LayerData& starts = ws.run_starts[length];
+    if (!ws.used[length]) {
+      ws.used[length] = 1;
+      if (starts.rows() != n_x || starts.cols() != n_y) starts.resize(n_x, n_y);
+      starts.setConstant(kUnreached);
+    }
+    double* start_column = &starts(0, j_lo);  // column-major: i runs contiguously
     // No cell gets more than m_z + r_p (sqrt is monotone and sqrt(r_p²) is r_p in IEEE
     // arithmetic, and so is the rounded sum), so a cell already that high keeps its value.
     const double top = m.z() + r;
-    for (int di = 0; di < n_i; ++di) {
-      if (!(top > start_column[di])) continue;
-      const double dx = std::max(0.0, std::abs(geometry.cell_x(i_lo + di) - m.x()) - half_cell);
+    const double* cell_x = ws.cell_x.data();
+    for (int i = i_lo; i <= i_hi; ++i) {
+      if (!(top > start_column[i])) continue;
+      const double dx = std::max(0.0, std::abs(cell_x[i] - m.x()) - half_cell);
       // Upper half of the circle r_p(cos θ, sin θ) in the x–z plane (Eq. 1); not reached
-      // beyond it.
+      // beyond it. Over the point's own cell dx is 0 and the height is the top itself.
       if (dx > r) continue;
-      const double z = m.z() + std::sqrt(r2 - dx * dx);
-      if (z > start_column[di]) start_column[di] = z;
+      const double z = dx == 0.0 ? top : m.z() + std::sqrt(r2 - dx * dx);
+      if (z > start_column[i]) start_column[i] = z;
     }
   }
+
   LayerData h = LayerData::Constant(n_x, n_y, kUnreached);
-  for (size_t length = 1; length < run_starts.size(); ++length) {
-    const LayerData& starts = run_starts[length];
-    if (starts.size() == 0) continue;
+  for (size_t length = 1; length < ws.run_starts.size(); ++length) {
+    if (!ws.used[length]) continue;
+    const LayerData& starts = ws.run_starts[length];
     for (int j0 = 0; j0 < n_y; ++j0) {
       const double* from = &starts(0, j0);
       const int j_end = std::min(n_y, j0 + static_cast<int>(length));

@@ -2,6 +2,7 @@
 /// Point cloud processing of Kanazawa et al. 2025 §4.2.1: R → B with the IMU's roll and pitch,
 /// crop to d_max, voxelise, and the elevation map of the cloud dilated by Eq. 1.
 
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -30,9 +31,55 @@ std::vector<core::Vec3> crop_radius(const std::vector<core::Vec3>& points_B, dou
 std::vector<core::Vec3> voxelize(const std::vector<core::Vec3>& points_B, double voxel_m,
                                  double extent_m);
 
+/// The voxels of voxelize(): edge voxel_m > 0, aligned with B's origin, columns over
+/// ±extent_x_m in x and ±extent_y_m in y, ordered by x, then y.
+class VoxelGrid {
+ public:
+  VoxelGrid(double voxel_m, double extent_x_m, double extent_y_m);
+  /// The column and z level of p (each coordinate's floor(c / voxel + 0.5)); false when p lies
+  /// outside the extent or has a z no voxel index can hold (NaN, inf, beyond 1e15 voxels).
+  bool locate(const core::Vec3& p, uint32_t& column, int64_t& level) const {
+    // In doubles first: a point far away (or not finite) must not reach an int cast.
+    const double fx = index(p.x()) + half_x_;
+    const double fy = index(p.y()) + half_y_;
+    if (!(fx >= 0 && fx < side_x_ && fy >= 0 && fy < side_y_)) return false;
+    // The product decides unless it is near the bound.
+    const double az = std::abs(p.z());
+    if (!(az * inv_voxel_m_ < 1e14) && !(az / voxel_m_ < 1e15)) return false;
+    column = static_cast<uint32_t>(static_cast<int>(fx) * side_y_ + static_cast<int>(fy));
+    level = static_cast<int64_t>(index(p.z()));
+    return true;
+  }
+  size_t column_count() const { return static_cast<size_t>(side_x_) * side_y_; }
+
+ private:
+  /// floor(c / voxel + 0.5), the same double as written, with a multiplication by 1/voxel
+  /// wherever that cannot change it: the product lies within a few ulps of the quotient, so
+  /// only a value within 1e-6 of a voxel boundary, beyond 1e6 voxels or not finite divides.
+  double index(double c) const {
+    const double t = c * inv_voxel_m_ + 0.5;
+    if (std::abs(t) < 1e6) {
+      const double truncated = static_cast<double>(static_cast<int64_t>(t));
+      const double k = truncated > t ? truncated - 1.0 : truncated;
+      const double fraction = t - k;
+      if (fraction > 1e-6 && fraction < 1.0 - 1e-6) return k;
+    }
+    return std::floor(c / voxel_m_ + 0.5);
+  }
+
+  double voxel_m_;
+  double inv_voxel_m_;
+  int half_x_;
+  int half_y_;
+  int side_x_;
+  int side_y_;
+};
+
 /// Buffers voxelize() reuses from call to call (a control loop should not allocate per tick).
 struct VoxelWorkspace {
-  std::vector<uint32_t> column_of;
+  static constexpr uint32_t kOutside = UINT32_MAX;  ///< column_of of a point no voxel holds
+  std::vector<uint32_t> column_of;  ///< per input point, VoxelGrid::locate()'s column
+  std::vector<int64_t> level_of;    ///< per input point, its z level (where column_of holds one)
   std::vector<uint32_t> start;
   std::vector<uint32_t> fill;
   std::vector<std::pair<int64_t, uint32_t>> sorted;  ///< (z voxel, point index)
@@ -40,6 +87,10 @@ struct VoxelWorkspace {
 /// As voxelize(), writing into `out` (cleared first; must not alias the input).
 void voxelize(const std::vector<core::Vec3>& points_B, double voxel_m, double extent_m,
               VoxelWorkspace& workspace, std::vector<core::Vec3>& out);
+/// The second half of voxelize(), for a caller that has already located every point of
+/// points_B in `grid` (workspace.column_of and level_of, one per point, kOutside to drop).
+void voxelize_located(const std::vector<core::Vec3>& points_B, const VoxelGrid& grid,
+                      VoxelWorkspace& workspace, std::vector<core::Vec3>& out);
 
 /// The swept shape of Eq. 1: a horizontal cylinder of radius r_p with its axis along B's y,
 /// w_f wide, around every point.
@@ -58,5 +109,15 @@ struct DilationShape {
 /// Cells that no cylinder reaches hold NaN (no data).
 LayerData dilated_elevation(const GridGeometry& geometry, const std::vector<core::Vec3>& points_B,
                             const DilationShape& shape);
+
+/// Buffers dilated_elevation() reuses from call to call.
+struct DilationWorkspace {
+  std::vector<LayerData> run_starts;  ///< by run length in rows
+  std::vector<char> used;             ///< run_starts[length] holds this call's values
+  std::vector<double> cell_x;         ///< GridGeometry::cell_x(i)
+};
+/// As dilated_elevation(), with buffers kept by the caller.
+LayerData dilated_elevation(const GridGeometry& geometry, const std::vector<core::Vec3>& points_B,
+                            const DilationShape& shape, DilationWorkspace& workspace);
 
 }  // namespace crawlbench::perception

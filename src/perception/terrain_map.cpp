@@ -109,17 +109,44 @@ GridMap MapBuilder::build(const core::PointCloud& cloud, double roll_rad, double
   // The farthest a point can lie from the map and still raise a cell (Eq. 1's cylinder).
   const double reach_x = ((g.size_x() - 1) / 2 + 0.5) * g.resolution() + shape.radius_m + 1e-9;
   const double reach_y = ((g.size_y() - 1) / 2 + 0.5) * g.resolution() + 0.5 * shape.width_m + 1e-9;
-  points_B_.clear();
+  // Every kept point lies within the reach and the crop, so the voxel columns need only span
+  // them (the columns' order, x then y, does not depend on their extent).
+  const bool voxelized = params_.voxel_size_m > 0.0;
+  const VoxelGrid grid(voxelized ? params_.voxel_size_m : 1.0,
+                       std::min(params_.crop_radius_m, reach_x),
+                       std::min(params_.crop_radius_m, reach_y));
+  // One pass takes each point to B, crops it and finds its voxel (voxelize() in two parts).
+  // B's y rejects most points, so it comes first. Each coordinate is the sum Eigen's
+  // R_BR * (p_R − p_RO_R) forms (x and y from the left, z from the right: its packets hold
+  // two rows), so every point is the same double as before this was written out.
+  const double r00 = R_BR(0, 0), r01 = R_BR(0, 1), r02 = R_BR(0, 2);
+  const double r10 = R_BR(1, 0), r11 = R_BR(1, 1), r12 = R_BR(1, 2);
+  const double r20 = R_BR(2, 0), r21 = R_BR(2, 1), r22 = R_BR(2, 2);
+  const size_t n = cloud.points_R.size();
+  points_B_.resize(n);
+  workspace_.column_of.resize(n);
+  workspace_.level_of.resize(n);
+  size_t kept = 0;
   for (const core::Vec3& p_R : cloud.points_R) {
-    const core::Vec3 p = R_BR * (p_R - p_RO_R);
-    if (!p.allFinite() || p.x() * p.x() + p.y() * p.y() > d2) continue;
-    if (std::abs(p.x()) > reach_x || std::abs(p.y()) > reach_y) continue;
-    points_B_.push_back(p);
+    const double vx = p_R.x() - p_RO_R.x(), vy = p_R.y() - p_RO_R.y(), vz = p_R.z() - p_RO_R.z();
+    const double y = r10 * vx + r11 * vy + r12 * vz;
+    if (!(std::abs(y) <= reach_y)) continue;  // also NaN
+    const double x = r00 * vx + r01 * vy + r02 * vz;
+    if (!(std::abs(x) <= reach_x) || x * x + y * y > d2) continue;
+    const core::Vec3 p(x, y, r20 * vx + (r21 * vy + r22 * vz));
+    if (!std::isfinite(p.z())) continue;
+    if (voxelized && !grid.locate(p, workspace_.column_of[kept], workspace_.level_of[kept])) {
+      continue;  // no voxel holds it: voxelize() would drop it
+    }
+    points_B_[kept++] = p;
   }
-  // Every kept point lies within the reach, so the voxel columns need only span it.
-  voxelize(points_B_, params_.voxel_size_m,
-           std::min(params_.crop_radius_m, std::max(reach_x, reach_y)), workspace_, voxels_B_);
-  map.layer(Layer::kElevation) = dilated_elevation(g, voxels_B_, shape);
+  points_B_.resize(kept);
+  if (voxelized) {
+    voxelize_located(points_B_, grid, workspace_, voxels_B_);
+  } else {
+    voxels_B_ = points_B_;
+  }
+  map.layer(Layer::kElevation) = dilated_elevation(g, voxels_B_, shape, dilation_workspace_);
   compute_reference_layers(map, params_);
   return map;
 }

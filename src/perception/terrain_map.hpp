@@ -63,6 +63,7 @@ class MapBuilder {
   std::vector<core::Vec3> points_B_;
   std::vector<core::Vec3> voxels_B_;
   VoxelWorkspace workspace_;
+  DilationWorkspace dilation_workspace_;
 };
 
 /// The whole of §4.2 for one cloud: R → B (roll, pitch of the IMU; origin p_RO_R), crop,

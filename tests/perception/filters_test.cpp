@@ -2,8 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "core/rng.hpp"
 
 namespace crawlbench::perception {
 namespace {
@@ -75,6 +82,133 @@ TEST(GaussianFilter, SeparableEqualsDirectNormalisedSum) {
           den += w;
         }
       EXPECT_NEAR(g(i, j), num / den, 1e-12) << i << "," << j;
+    }
+  }
+}
+
+// The filters below compare with a loop over every cell of every window, written as plainly as
+// the definitions, to the last bit: the fast forms change the order of work, never the result.
+
+bool same_bits(const LayerData& a, const LayerData& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
+}
+
+/// Heights with holes (NaN) and, where asked, −∞ cells (as masked_dilation() passes).
+LayerData random_layer(core::Rng& rng, int n_x, int n_y, double holes, double minus_inf = 0.0) {
+  LayerData h(n_x, n_y);
+  for (Eigen::Index k = 0; k < h.size(); ++k) {
+    const double u = rng.uniform();
+    h.data()[k] = u < holes ? kNoData : u < holes + minus_inf ? -kInf : rng.uniform(-0.4, 0.4);
+  }
+  return h;
+}
+
+/// Every (n_x, n_y, holes) the comparisons run over: maps smaller than the windows, a hole here
+/// and there, mostly holes, none.
+struct LayerCase {
+  int n_x, n_y;
+  double holes;
+};
+const LayerCase kLayerCases[] = {{41, 21, 0.0}, {41, 21, 0.1}, {41, 21, 0.9}, {7, 3, 0.3},
+                                 {1, 1, 0.0},   {2, 9, 0.5},   {30, 1, 0.2}};
+
+TEST(MaxFilter, SameAsComparingEveryCellOfTheWindow) {
+  core::Rng rng(3);
+  for (const LayerCase& c : kLayerCases) {
+    const LayerData h = random_layer(rng, c.n_x, c.n_y, c.holes, 0.2);
+    for (const auto& [k_x, k_y] : {std::pair{1, 1}, {3, 5}, {13, 9}, {15, 15}, {45, 3}}) {
+      LayerData reference(c.n_x, c.n_y);
+      for (int i = 0; i < c.n_x; ++i) {
+        for (int j = 0; j < c.n_y; ++j) {
+          double best = -kInf;
+          bool any = false;
+          for (int di = -k_x / 2; di <= k_x / 2; ++di) {
+            for (int dj = -k_y / 2; dj <= k_y / 2; ++dj) {
+              if (i + di < 0 || i + di >= c.n_x || j + dj < 0 || j + dj >= c.n_y) continue;
+              const double v = h(i + di, j + dj);
+              if (std::isnan(v)) continue;
+              any = true;
+              best = std::max(best, v);
+            }
+          }
+          reference(i, j) = any ? best : kNoData;
+        }
+      }
+      EXPECT_TRUE(same_bits(max_filter(h, k_x, k_y), reference))
+          << c.n_x << "x" << c.n_y << " holes " << c.holes << " kernel " << k_x << "x" << k_y;
+    }
+  }
+}
+
+TEST(MedianFilter, SameAsSortingEveryWindow) {
+  core::Rng rng(4);
+  for (const LayerCase& c : kLayerCases) {
+    LayerData h = random_layer(rng, c.n_x, c.n_y, c.holes);
+    // Ties: a few values repeat.
+    for (Eigen::Index k = 0; k < h.size(); k += 7)
+      h.data()[k] = std::isnan(h.data()[k]) ? kNoData : 0.125;
+    for (int k : {1, 3, 5, 7}) {
+      LayerData reference(c.n_x, c.n_y);
+      for (int i = 0; i < c.n_x; ++i) {
+        for (int j = 0; j < c.n_y; ++j) {
+          std::vector<double> window;
+          for (int di = -k / 2; di <= k / 2; ++di) {
+            for (int dj = -k / 2; dj <= k / 2; ++dj) {
+              if (i + di < 0 || i + di >= c.n_x || j + dj < 0 || j + dj >= c.n_y) continue;
+              if (std::isfinite(h(i + di, j + dj))) window.push_back(h(i + di, j + dj));
+            }
+          }
+          std::sort(window.begin(), window.end());
+          const size_t n = window.size();
+          reference(i, j) = n == 0       ? kNoData
+                            : n % 2 == 1 ? window[n / 2]
+                                         : 0.5 * (window[n / 2] + window[n / 2 - 1]);
+        }
+      }
+      EXPECT_TRUE(same_bits(median_filter(h, k), reference))
+          << c.n_x << "x" << c.n_y << " holes " << c.holes << " kernel " << k;
+    }
+  }
+}
+
+TEST(GaussianFilter, SameAsSummingEveryWindowAlongEachAxis) {
+  // The separable form: a sum along x over each window, in the window's order, then one
+  // along y over those, for the values and the weights of the cells with data alike.
+  core::Rng rng(5);
+  for (const LayerCase& c : kLayerCases) {
+    const LayerData h = random_layer(rng, c.n_x, c.n_y, c.holes);
+    for (const auto& [k_x, k_y, sigma] :
+         {std::tuple{15, 15, 5.0}, {7, 7, 5.0}, {25, 25, 5.0}, {5, 3, 1.5}, {1, 9, 2.0}}) {
+      auto weights = [](int k, double s) {
+        std::vector<double> w;
+        for (int m = -k / 2; m <= k / 2; ++m) w.push_back(std::exp(-(m * m) / (2.0 * s * s)));
+        return w;
+      };
+      const std::vector<double> w_x = weights(k_x, sigma), w_y = weights(k_y, sigma);
+      auto along = [&](const LayerData& in, const std::vector<double>& w, bool x) {
+        LayerData out(c.n_x, c.n_y);
+        const int half = static_cast<int>(w.size()) / 2;
+        for (int i = 0; i < c.n_x; ++i) {
+          for (int j = 0; j < c.n_y; ++j) {
+            double sum = 0.0;
+            for (int m = -half; m <= half; ++m) {
+              const int ii = x ? i + m : i, jj = x ? j : j + m;
+              if (ii < 0 || ii >= c.n_x || jj < 0 || jj >= c.n_y) continue;
+              sum += w[static_cast<size_t>(m + half)] * in(ii, jj);
+            }
+            out(i, j) = sum;
+          }
+        }
+        return out;
+      };
+      const LayerData valid = h.isFinite().cast<double>();
+      const LayerData values = h.isFinite().select(h, 0.0);
+      const LayerData numerator = along(along(values, w_x, true), w_y, false);
+      const LayerData denominator = along(along(valid, w_x, true), w_y, false);
+      const LayerData reference = (denominator > 0.0).select(numerator / denominator, kNoData);
+      EXPECT_TRUE(same_bits(gaussian_filter(h, k_x, k_y, sigma), reference))
+          << c.n_x << "x" << c.n_y << " holes " << c.holes << " kernel " << k_x << "x" << k_y;
     }
   }
 }

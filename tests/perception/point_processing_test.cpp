@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <tuple>
 
 #include "core/rng.hpp"
 #include "perception/terrain_map.hpp"
@@ -63,6 +65,54 @@ TEST(Voxelize, DropsPointsNoVoxelCanHold) {
                             0.05, 1.0);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_NEAR(out[0].x(), 0.01, 1e-12);
+}
+
+// voxelize() against a map of voxels keyed by each coordinate's floor(c / voxel + 0.5), with
+// the points of a voxel summed in input order: the same points to the last bit, in the same
+// order (x, then y, then z). Coordinates on and next to voxel boundaries, where a product by
+// 1/voxel would round differently from the quotient, are the ones that matter.
+TEST(Voxelize, SameToTheLastBitAsAMapOfVoxels) {
+  core::Rng rng(23);
+  for (const double voxel : {0.02, 0.03, 0.1, 0.007}) {
+    const double extent = 1.0;
+    std::vector<Vec3> points;
+    auto coordinate = [&]() {
+      const double u = rng.uniform();
+      const double k = std::round(rng.uniform(-extent / voxel, extent / voxel));
+      if (u < 0.3) return (k + 0.5) * voxel;                       // on a boundary
+      if (u < 0.5) return std::nextafter((k + 0.5) * voxel, 1.0);  // one ulp beside it
+      if (u < 0.6) return std::nextafter((k - 0.5) * voxel, -1.0);
+      return rng.uniform(-1.2 * extent, 1.2 * extent);  // some beyond the extent
+    };
+    for (int n = 0; n < 20000; ++n) {
+      points.emplace_back(coordinate(), coordinate(), coordinate());
+      if (n % 5 == 0) points.push_back(points.back() + Vec3(0, 0, 0.3 * voxel));
+    }
+    points.emplace_back(0.0, 0.0, std::numeric_limits<double>::quiet_NaN());
+    points.emplace_back(0.0, 0.0, 1e300);
+    std::map<std::tuple<double, double, double>, std::pair<Vec3, int>> voxels;
+    const double half = std::ceil(extent / voxel);
+    for (const Vec3& p : points) {
+      const double ix = std::floor(p.x() / voxel + 0.5), iy = std::floor(p.y() / voxel + 0.5);
+      const double iz = std::floor(p.z() / voxel + 0.5);
+      if (std::abs(ix) > half || std::abs(iy) > half || !(std::abs(p.z() / voxel) < 1e15)) {
+        continue;
+      }
+      auto& [sum, count] = voxels.try_emplace({ix, iy, iz}, Vec3::Zero(), 0).first->second;
+      sum += p;
+      ++count;
+    }
+    const std::vector<Vec3> out = voxelize(points, voxel, extent);
+    ASSERT_EQ(out.size(), voxels.size()) << "voxel " << voxel;
+    size_t k = 0;
+    for (const auto& [key, voxel_sum] : voxels) {
+      const Vec3 centroid = voxel_sum.first / static_cast<double>(voxel_sum.second);
+      ASSERT_EQ(std::memcmp(out[k].data(), centroid.data(), sizeof(Vec3)), 0)
+          << "voxel " << voxel << ", output " << k << ": " << out[k].transpose() << " against "
+          << centroid.transpose();
+      ++k;
+    }
+  }
 }
 
 // Eq. 1 on a single point, by hand. Point m = (0, 0, −r_p), r_p = 0.082, w_f = 0.091,

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <limits>
+
+#include "core/rng.hpp"
 #include "synthetic_terrain.hpp"
 
 namespace crawlbench::perception {
@@ -123,6 +127,56 @@ TEST(BuildMap, OriginOffsetMakesHeightsRelativeToThePulleyAxes) {
 
 namespace crawlbench::perception {
 namespace {
+
+// MapBuilder does R → B, the crop and the voxel search in one pass, with the sums written
+// out; the map must be the one the documented steps give, to the last bit: to_base_frame(),
+// crop_radius(), dropping what the cylinders cannot reach, voxelize(), dilated_elevation().
+TEST(MapBuilder, SameMapAsTheStepsOneByOne) {
+  core::Rng rng(8);
+  const GridMapParams params;
+  MapBuilder builder(params);
+  for (int trial = 0; trial < 12; ++trial) {
+    const double step_x = rng.uniform(-0.4, 0.8), step_h = rng.uniform(-0.3, 0.3);
+    const auto terrain = [&](double x, double y) {
+      return (x >= step_x ? step_h : 0.0) + 0.05 * std::sin(7 * x) * std::cos(5 * y);
+    };
+    const core::Pose X_WR =
+        core::make_pose(Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.082), rng.uniform(-0.4, 0.4),
+                        rng.uniform(-0.6, 0.6), rng.uniform(-3, 3));
+    core::PointCloud cloud = test::height_field_cloud(terrain, X_WR, 1.4, rng.uniform(0.006, 0.03),
+                                                      rng.uniform(0, 0.01));
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    cloud.points_R.insert(cloud.points_R.end(),
+                          {Vec3(nan, 0, 0), Vec3(0, nan, 0), Vec3(0.1, 0.1, nan),
+                           Vec3(0.1, 0.1, 1e300), Vec3(1e300, 0, 0), Vec3(0, 0.3, -1e300)});
+    const double roll = rng.uniform(-0.4, 0.4), pitch = rng.uniform(-0.6, 0.6);
+    const Vec3 p_RO_R(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.1, 0.1));
+    const DilationShape shape = trial % 3 == 2 ? DilationShape{0.05, 0.3} : DilationShape{};
+
+    const GridMap built = builder.build(cloud, roll, pitch, p_RO_R, shape);
+
+    GridMap stepwise(make_geometry(params));
+    const GridGeometry& g = stepwise.geometry();
+    std::vector<Vec3> points_B =
+        crop_radius(to_base_frame(cloud.points_R, roll, pitch, p_RO_R), params.crop_radius_m);
+    const double reach_x = ((g.size_x() - 1) / 2 + 0.5) * g.resolution() + shape.radius_m + 1e-9;
+    const double reach_y =
+        ((g.size_y() - 1) / 2 + 0.5) * g.resolution() + 0.5 * shape.width_m + 1e-9;
+    std::erase_if(points_B, [&](const Vec3& p) {
+      return std::abs(p.x()) > reach_x || std::abs(p.y()) > reach_y;
+    });
+    stepwise.layer(Layer::kElevation) =
+        dilated_elevation(g, voxelize(points_B, params.voxel_size_m, params.crop_radius_m), shape);
+    compute_reference_layers(stepwise, params);
+    for (Layer layer : kAllLayers) {
+      const LayerData& a = built.layer(layer);
+      const LayerData& b = stepwise.layer(layer);
+      EXPECT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())), 0)
+          << "trial " << trial << ", " << layer_name(layer);
+    }
+    EXPECT_GT(built.layer(Layer::kElevation).isFinite().count(), 100) << "trial " << trial;
+  }
+}
 
 TEST(MapBuilder, ReusedBuffersGiveTheSameMapEveryTime) {
   const auto step = [](double x, double y) { return x >= 0.4 + 0.3 * y ? 0.25 : 0.0; };
