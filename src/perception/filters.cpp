@@ -12,32 +12,42 @@ namespace {
 
 constexpr double kMinusInf = -std::numeric_limits<double>::infinity();
 
-/// Weighted sum along x (axis 0) or y (axis 1) over ±half cells, clipped at the border. Every
-/// cell adds its terms in the order of m, from −half up, starting from 0 (as a loop over the
-/// window would), so the sums are the same to the last bit; the loop over m runs outside the
-/// loop over cells, which then reads and writes contiguous memory.
-LayerData convolve_axis(const LayerData& in, const std::vector<double>& weights, int axis) {
+/// Weighted sums along x (axis 0) or y (axis 1) over ±half cells, clipped at the border, of two
+/// layers at once (a normalised filter's values and weights). Every cell adds its terms in the
+/// order of m, from −half up, starting from 0 (as a loop over the window would), so the sums
+/// are the same to the last bit; the loop over m runs outside the loop over cells, which then
+/// reads and writes contiguous memory.
+void convolve_axis(const LayerData& in_a, const LayerData& in_b, const std::vector<double>& weights,
+                   int axis, LayerData& out_a, LayerData& out_b) {
   const int half = static_cast<int>(weights.size() / 2);
-  const int n_x = static_cast<int>(in.rows());
-  const int n_y = static_cast<int>(in.cols());
-  LayerData out = LayerData::Zero(n_x, n_y);
+  const int n_x = static_cast<int>(in_a.rows());
+  const int n_y = static_cast<int>(in_a.cols());
+  out_a = LayerData::Zero(n_x, n_y);
+  out_b = LayerData::Zero(n_x, n_y);
   for (int j = 0; j < n_y; ++j) {
-    double* to = &out(0, j);
+    double* to_a = &out_a(0, j);
+    double* to_b = &out_b(0, j);
     for (int m = -half; m <= half; ++m) {
       const double w = weights[static_cast<size_t>(m + half)];
+      // Cell (i, j) takes in(i + m, j) where 0 <= i + m < n_x (axis 0), or in(i, j + m).
+      int i_lo = 0, i_hi = n_x;
+      const double *from_a, *from_b;
       if (axis == 0) {
-        // Cell i takes in(i + m, j) where 0 <= i + m < n_x.
-        const int i_lo = std::max(0, -m), i_hi = std::min(n_x, n_x - m);
-        const double* from = &in(0, j) + m;
-        for (int i = i_lo; i < i_hi; ++i) to[i] += w * from[i];
+        i_lo = std::max(0, -m);
+        i_hi = std::min(n_x, n_x - m);
+        from_a = &in_a(0, j) + m;
+        from_b = &in_b(0, j) + m;
       } else {
         if (j + m < 0 || j + m >= n_y) continue;
-        const double* from = &in(0, j + m);
-        for (int i = 0; i < n_x; ++i) to[i] += w * from[i];
+        from_a = &in_a(0, j + m);
+        from_b = &in_b(0, j + m);
+      }
+      for (int i = i_lo; i < i_hi; ++i) {
+        to_a[i] += w * from_a[i];
+        to_b[i] += w * from_b[i];
       }
     }
   }
-  return out;
 }
 
 std::vector<double> gaussian_weights(int k, double sigma) {
@@ -181,8 +191,9 @@ LayerData gaussian_filter(const LayerData& h, int k_x, int k_y, double sigma_cel
   const LayerData value_in = valid.select(h, 0.0);
   const std::vector<double> wx = gaussian_weights(k_x, sigma_cells);
   const std::vector<double> wy = gaussian_weights(k_y, sigma_cells);
-  const LayerData numerator = convolve_axis(convolve_axis(value_in, wx, 0), wy, 1);
-  const LayerData denominator = convolve_axis(convolve_axis(weight_in, wx, 0), wy, 1);
+  LayerData numerator_x, denominator_x, numerator, denominator;
+  convolve_axis(value_in, weight_in, wx, 0, numerator_x, denominator_x);
+  convolve_axis(numerator_x, denominator_x, wy, 1, numerator, denominator);
   // The smallest weight in a window is exp(−(k−1)²/(4σ²)) > 0, so a positive denominator
   // means at least one valid cell; round-off cannot make an empty window look valid.
   return (denominator > 0.0).select(numerator / denominator, kNoData);

@@ -57,10 +57,13 @@ class VoxelGrid {
   /// wherever that cannot change it: the product lies within a few ulps of the quotient, so
   /// only a value within 1e-6 of a voxel boundary, beyond 1e6 voxels or not finite divides.
   double index(double c) const {
+    // Adding and taking away 1.5 · 2^52 rounds a double below 2^51 to the nearest integer;
+    // one less where that lies above t gives the floor, without a conversion to int.
+    constexpr double kRound = 6755399441055744.0;
     const double t = c * inv_voxel_m_ + 0.5;
     if (std::abs(t) < 1e6) {
-      const double truncated = static_cast<double>(static_cast<int64_t>(t));
-      const double k = truncated > t ? truncated - 1.0 : truncated;
+      const double nearest = (t + kRound) - kRound;
+      const double k = nearest - (nearest > t ? 1.0 : 0.0);
       const double fraction = t - k;
       if (fraction > 1e-6 && fraction < 1.0 - 1e-6) return k;
     }
