@@ -39,6 +39,44 @@ class VoxelGrid {
   /// The column and z level of p (each coordinate's floor(c / voxel + 0.5)); false when p lies
   /// outside the extent or has a z no voxel index can hold (NaN, inf, beyond 1e15 voxels).
   bool locate(const core::Vec3& p, uint32_t& column, int64_t& level) const {
+    // Most points take the three products at once, with one test of all their fractions
+    // (no branch per coordinate); a point for which any of them could differ from the
+    // division takes index() per coordinate.
+    double kx, ky, kz;
+    if (!(near_index(p.x(), kx) & near_index(p.y(), ky) & near_index(p.z(), kz))) {
+      return locate_dividing(p, column, level);
+    }
+    const double fx = kx + half_x_;
+    const double fy = ky + half_y_;
+    if (!(fx >= 0 && fx < side_x_ && fy >= 0 && fy < side_y_)) return false;
+    column = static_cast<uint32_t>(static_cast<int>(fx) * side_y_ + static_cast<int>(fy));
+    level = static_cast<int64_t>(kz);
+    return true;
+  }
+  size_t column_count() const { return static_cast<size_t>(side_x_) * side_y_; }
+
+ private:
+  /// floor(c / voxel + 0.5) by the product with 1/voxel, into k; false where that could
+  /// differ from the division (the product lies within a few ulps of the quotient): a value
+  /// within 1e-6 of a voxel boundary, beyond 1e6 voxels or not finite. Without branches.
+  bool near_index(double c, double& k) const {
+    // Adding and taking away 1.5 · 2^52 rounds a double below 2^51 to the nearest integer.
+    // The one nearest t − 1/2 is t's floor unless t lies within 1e-6 of an integer, which the
+    // test of the fraction excludes (t − k in (0, 1) holds for the floor alone).
+    constexpr double kRound = 6755399441055744.0;
+    const double t = c * inv_voxel_m_ + 0.5;
+    k = ((t - 0.5) + kRound) - kRound;
+    const double fraction = t - k;
+    return (std::abs(t) < 1e6) & (fraction > 1e-6) & (fraction < 1.0 - 1e-6);
+  }
+  /// floor(c / voxel + 0.5), the same double as written (the product where near_index() says
+  /// it decides).
+  double index(double c) const {
+    double k;
+    return near_index(c, k) ? k : std::floor(c / voxel_m_ + 0.5);
+  }
+  /// locate() one coordinate at a time.
+  bool locate_dividing(const core::Vec3& p, uint32_t& column, int64_t& level) const {
     // In doubles first: a point far away (or not finite) must not reach an int cast.
     const double fx = index(p.x()) + half_x_;
     const double fy = index(p.y()) + half_y_;
@@ -49,25 +87,6 @@ class VoxelGrid {
     column = static_cast<uint32_t>(static_cast<int>(fx) * side_y_ + static_cast<int>(fy));
     level = static_cast<int64_t>(index(p.z()));
     return true;
-  }
-  size_t column_count() const { return static_cast<size_t>(side_x_) * side_y_; }
-
- private:
-  /// floor(c / voxel + 0.5), the same double as written, with a multiplication by 1/voxel
-  /// wherever that cannot change it: the product lies within a few ulps of the quotient, so
-  /// only a value within 1e-6 of a voxel boundary, beyond 1e6 voxels or not finite divides.
-  double index(double c) const {
-    // Adding and taking away 1.5 · 2^52 rounds a double below 2^51 to the nearest integer;
-    // one less where that lies above t gives the floor, without a conversion to int.
-    constexpr double kRound = 6755399441055744.0;
-    const double t = c * inv_voxel_m_ + 0.5;
-    if (std::abs(t) < 1e6) {
-      const double nearest = (t + kRound) - kRound;
-      const double k = nearest - (nearest > t ? 1.0 : 0.0);
-      const double fraction = t - k;
-      if (fraction > 1e-6 && fraction < 1.0 - 1e-6) return k;
-    }
-    return std::floor(c / voxel_m_ + 0.5);
   }
 
   double voxel_m_;
