@@ -98,6 +98,9 @@ RobotBodies::RobotBodies(const robot::RobotModel& model, const core::Pose& X_WR,
     const core::Pose X_PG = b.X_GP.inverse();
 
     b.compound = std::make_unique<btCompoundShape>(false);
+    // Per belt of this body, its convex pieces' points in P (for their seams) and their children.
+    std::vector<std::vector<std::vector<core::Vec3>>> belt_piece_points(model.belts.size());
+    std::vector<std::vector<size_t>> belt_piece_children(model.belts.size());
     for (size_t i = 0; i < n_links; ++i) {
       if (group[i] != static_cast<int>(g)) continue;
       X_PL[i] = X_PG * X_GL[i];
@@ -145,9 +148,23 @@ RobotBodies::RobotBodies(const robot::RobotModel& model, const core::Pose& X_WR,
           info.main_belt = belt.config.kind == robot::BeltKind::kMain;
           info.side = belt.config.side == robot::Side::kLeft ? 0 : 1;
           info.axis_P = to_bt(X_PL[i].linear() * belt.config.axis_L);
+          if (s.kind == robot::ShapeKind::kConvexMesh) {
+            std::vector<core::Vec3> points_P;
+            for (const core::Vec3& p_S : s.hull_points_S)
+              points_P.push_back(X_PL[i] * s.X_LS * p_S);
+            belt_piece_points[k].push_back(std::move(points_P));
+            belt_piece_children[k].push_back(b.children.size());
+          }
         }
         b.children.push_back(info);
         shapes.push_back(std::move(shape));
+      }
+    }
+    for (size_t k = 0; k < model.belts.size(); ++k) {
+      if (belt_piece_points[k].size() < 2) continue;
+      std::vector<BeltPieceSeams> seams = belt_seams(belt_piece_points[k]);
+      for (size_t piece = 0; piece < seams.size(); ++piece) {
+        b.children[belt_piece_children[k][piece]].seams = std::move(seams[piece]);
       }
     }
     if (b.compound->getNumChildShapes() == 0) {

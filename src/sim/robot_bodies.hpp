@@ -15,6 +15,7 @@
 #include "core/frames.hpp"
 #include "core/robot_part.hpp"
 #include "robot/robot_model.hpp"
+#include "sim/belt_seams.hpp"
 #include "sim/joint_servo.hpp"
 #include "sim/joint_stop.hpp"
 
@@ -31,6 +32,9 @@ struct ChildInfo {
   bool sensor = false;
   btVector3 axis_P{0, 1, 0};  // belt circulation axis in the body frame P
   int side = 0;               // 0 left, 1 right
+  /// A belt piece's seams with the belt's other pieces, faces in the body frame P (empty
+  /// `seams` for a belt of one piece and for other shapes).
+  BeltPieceSeams seams;
 };
 
 /// One rigid body of the robot: a set of links joined by fixed joints.

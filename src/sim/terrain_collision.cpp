@@ -233,7 +233,11 @@ void TerrainCollision::fix_internal_edge(btManifoldPoint& cp, bool terrain_is_a)
   for (int e = 0; e < 3 && !near_smooth; ++e) {
     near_smooth = smooth_edge_[t][e] && edge_distance(t, e, p_terrain) < kEdgeDistance;
   }
-  if (!near_smooth) return;
+  // On a convex crease too (a ridge's crest, a nosing, where a diagonal of a thin triangle
+  // ends) the contact touches the crease, and any normal between its faces' is physical: a
+  // belt lying across the crest takes its own face's, which GJK gives. The face normal there
+  // pushed a track on a 45° ridge's crest with its flank's normal.
+  if (!near_smooth || near_crease(static_cast<size_t>(t), p_terrain, kEdgeDistance)) return;
   // normalWorldOnB points from B to A.
   const btVector3 n_new = n_face.dot(cp.m_normalWorldOnB) >= 0 ? n_face : -n_face;
   const btVector3 v0 = vertex(tri[0]);

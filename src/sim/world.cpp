@@ -18,6 +18,7 @@
 #include "core/error.hpp"
 #include "sim/belt_contact.hpp"
 #include "sim/belt_drive.hpp"
+#include "sim/belt_seams.hpp"
 #include "sim/bullet_convert.hpp"
 #include "sim/energy_audit.hpp"
 #include "sim/joint_servo.hpp"
@@ -41,6 +42,35 @@ BodyEnergy body_energy(const btRigidBody& rb, double gravity) {
                        I.z() * w_local.z() * w_local.z());
   e.potential_J = m * gravity * rb.getCenterOfMassPosition().z();
   return e;
+}
+
+// A contact of a belt piece near one of its seams takes the belt surface's normal there
+// (sim/belt_seams.hpp): the terrain's point stays, the penetration is measured along the new
+// normal and the robot's point moved to match, as TerrainCollision::fix_internal_edge does on
+// the terrain's side. X_WP: the robot body's frame (its compound's).
+void fix_belt_seam(btManifoldPoint& cp, bool robot_is_a, const btTransform& X_WP,
+                   const BeltPieceSeams& seams) {
+  constexpr double kSeamReach_m = 0.01;
+  // normalWorldOnB points from B to A; the robot's outward normal points into the other body.
+  const btVector3 n_out_W = robot_is_a ? -cp.m_normalWorldOnB : cp.m_normalWorldOnB;
+  const btVector3 p_robot_W = robot_is_a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB();
+  const std::optional<core::Vec3> n_P =
+      belt_seam_normal(seams, to_eigen(X_WP.invXform(p_robot_W)),
+                       to_eigen(X_WP.getBasis().transpose() * n_out_W), kSeamReach_m);
+  if (!n_P) return;
+  const btVector3 n_new_W = X_WP.getBasis() * to_bt(*n_P);
+  const btVector3 normal_on_b = robot_is_a ? -n_new_W : n_new_W;
+  const double distance = (cp.getPositionWorldOnA() - cp.getPositionWorldOnB()).dot(normal_on_b);
+  cp.m_normalWorldOnB = normal_on_b;
+  cp.m_distance1 = distance;
+  // Bullet's point on A is the one on B moved by the distance along the normal.
+  if (robot_is_a) {
+    cp.m_positionWorldOnA = cp.getPositionWorldOnB() + normal_on_b * distance;
+    cp.m_localPointA = X_WP.invXform(cp.m_positionWorldOnA);
+  } else {
+    cp.m_positionWorldOnB = cp.getPositionWorldOnA() - normal_on_b * distance;
+    cp.m_localPointB = X_WP.invXform(cp.m_positionWorldOnB);
+  }
 }
 
 }  // namespace
@@ -219,6 +249,9 @@ void World::Impl::prepare_contacts() {
       const ChildInfo* info = child >= 0 && child < static_cast<int>(body.children.size())
                                   ? &body.children[child]
                                   : nullptr;
+      if (info != nullptr && !info->seams.seams.empty()) {
+        fix_belt_seam(cp, robot0, rb->getWorldTransform(), info->seams);
+      }
       // Outward normal of the robot at the contact (pointing into the terrain).
       const btVector3 n_out = robot0 ? -cp.m_normalWorldOnB : cp.m_normalWorldOnB;
       BeltContactInput contact;

@@ -12,3 +12,4 @@ crawlbench_test(joint_servo_test SOURCES joint_servo_test.cpp DEPS crawlbench::s
 crawlbench_test(belt_drive_test SOURCES belt_drive_test.cpp DEPS crawlbench::sim LABEL unit)
 crawlbench_test(robot_bodies_test SOURCES robot_bodies_test.cpp DEPS crawlbench::sim LABEL unit)
 crawlbench_test(hull_shape_test SOURCES hull_shape_test.cpp DEPS crawlbench::sim LABEL unit)
+crawlbench_test(belt_seams_test SOURCES belt_seams_test.cpp DEPS crawlbench::sim LABEL integration)
