@@ -44,8 +44,14 @@ class VoxelGrid {
     // division takes index() per coordinate.
     double kx, ky, kz;
     if (!(near_index(p.x(), kx) & near_index(p.y(), ky) & near_index(p.z(), kz))) {
-      return locate_dividing(p, column, level);
+      // A z no voxel index can hold (tested on the product unless it is near the bound).
+      const double az = std::abs(p.z());
+      if (!(az * inv_voxel_m_ < 1e14) && !(az / voxel_m_ < 1e15)) return false;
+      kx = index(p.x());
+      ky = index(p.y());
+      kz = index(p.z());
     }
+    // In doubles first: a point far away (or not finite) must not reach an int cast.
     const double fx = kx + half_x_;
     const double fy = ky + half_y_;
     if (!(fx >= 0 && fx < side_x_ && fy >= 0 && fy < side_y_)) return false;
@@ -74,19 +80,6 @@ class VoxelGrid {
   double index(double c) const {
     double k;
     return near_index(c, k) ? k : std::floor(c / voxel_m_ + 0.5);
-  }
-  /// locate() one coordinate at a time.
-  bool locate_dividing(const core::Vec3& p, uint32_t& column, int64_t& level) const {
-    // In doubles first: a point far away (or not finite) must not reach an int cast.
-    const double fx = index(p.x()) + half_x_;
-    const double fy = index(p.y()) + half_y_;
-    if (!(fx >= 0 && fx < side_x_ && fy >= 0 && fy < side_y_)) return false;
-    // The product decides unless it is near the bound.
-    const double az = std::abs(p.z());
-    if (!(az * inv_voxel_m_ < 1e14) && !(az / voxel_m_ < 1e15)) return false;
-    column = static_cast<uint32_t>(static_cast<int>(fx) * side_y_ + static_cast<int>(fy));
-    level = static_cast<int64_t>(index(p.z()));
-    return true;
   }
 
   double voxel_m_;
