@@ -46,9 +46,9 @@ scenarios:
   # Five 0.20 m risers at 45 deg (0.20 m treads) from x = 1 m to a 2 m landing at z = 1 m;
   # the goal x = 3.5 m is on the landing, the whole robot past the top nosing (x = 1.8 m).
   # Steered along y = 0 by the path follower, as an operator would: under a constant command
-  # the robot, pitched 45 deg on the flight, yaws by 28-40 deg in 0.7 % of perturbed trials
-  # and wedges across it with a flipper on a riser (7 of 1000 in paper_robustness.yaml at
-  # 1/500 s, 16 of 1000 at 1/200 s); steered, 0 of 1000 at 1/500 s (src/sim/README.md).
+  # the robot, pitched 45 deg on the flight, sometimes yaws and wedges across it with a
+  # flipper on a riser (2 of 1000 perturbed trials in paper_robustness.yaml at 1/500 s, 0 at
+  # 1/200 s); steered, 0 of 1000 at both rates (src/sim/README.md).
   - name: stairs
     terrain: {type: stairs, riser_m: 0.20, inclination_deg: 45, count: 5, distance_m: 1.0,
               landing_m: 2.0}
