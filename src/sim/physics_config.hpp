@@ -10,10 +10,10 @@ struct PhysicsConfig {
   /// Physics time step, s, in (0, 0.02]. 1/500 s, chosen by the convergence study
   /// (tests/sim/convergence_study_test.cpp, label slow): at 1/500 vs 1/1000 the flat-drive,
   /// ramp and step-climb poses agree within 1 mm and 0.001 rad and climb times within 0.01 s
-  /// (tolerances 1 cm, 0.01 rad, 0.1 s), and the step verdicts are the same. The mean yaw of a
-  /// spin in place (128 starts) is 0.5455 vs 0.5394 rad; it does not converge with dt (0.5236
-  /// at 1/2000, 0.5382 at 1/4000) or solver iterations, so it cannot pick the rate: it chose
-  /// 1/1000 before, at 32 starts, on a difference that was chance.
+  /// (tolerances 1 cm, 0.01 rad, 0.1 s), the step verdicts are the same, and the mean yaw of a
+  /// spin in place is 0.5369 vs 0.5379 rad (512 starts). 1/200 s holds the poses and climb
+  /// times too, but its spin reads 0.5208 against 0.5318 at 1/400 (beyond the 0.01 rad
+  /// tolerance), though the spin converges with no rate (0.5171 at 1/2000): src/sim/README.md.
   double dt_s = 1.0 / 500.0;
   double gravity_mps2 = 9.81;  ///< magnitude along -z of W, m/s^2, in [0, 50]
   /// Sequential-impulse iterations, in [1, 1000]. Poses, climb times and forces agree from 10

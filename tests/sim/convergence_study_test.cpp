@@ -204,9 +204,11 @@ void print_spin(const char* label, const SpinYaw& s) {
 }
 
 TEST(ConvergenceStudy, SpinYawAcrossRates) {
-  // Measured at 128 starts: 0.5455, 0.5528, 0.5455, 0.5394, 0.5236, 0.5382 rad at 1/200,
-  // 1/400, 1/500, 1/1000, 1/2000, 1/4000 s (standard errors 0.0014-0.0029): no trend, and
-  // 1/1000 against 1/2000 differ by 0.016. The turn rests on ~24 contacts of one rigid body, a
+  // Measured at 128 starts with the belts' seams corrected: 0.5208, 0.5316, 0.5339, 0.5353,
+  // 0.5252, 0.5412 rad at 1/200, 1/400, 1/500, 1/1000, 1/2000, 1/4000 s (standard errors
+  // 0.0013-0.0022); at 512 starts 0.5208, 0.5271 (1/300), 0.5318, 0.5369, 0.5379, 0.5171 from
+  // 1/200 to 1/2000 s: no convergence, and 1/200 s as the default would fail here (0.011
+  // against 1/400) though 1/1000 against 1/2000 differ by 0.021. The turn rests on ~50 contacts, a
   // statically indeterminate support: how the weight is shared among them, and so the skid torque,
   // is the solver's choice and depends on its history. With Bullet's warm-start factor at 1 instead
   // of 0.85 the spread between starts is smaller, but the rates still differ (0.4917, 0.4864,
