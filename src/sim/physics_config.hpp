@@ -2,9 +2,20 @@
 /// Physics settings of a world: time step, gravity, solver, contact and friction parameters,
 /// and the limits beyond which a world counts as diverged.
 
+#include <string>
+#include <vector>
+
 #include "core/config_reader.hpp"
 
 namespace crawlbench::sim {
+
+/// In what order each sweep of the sequential-impulse solver visits the contact rows.
+enum class SolverRowOrder {
+  kNormalsFirst,  ///< "normals_first": every contact's normal row, then every friction row
+  kInterleaved,   ///< "interleaved": each contact's friction rows right after its normal row
+};
+/// The names of SolverRowOrder in configs, in its order.
+const std::vector<std::string>& solver_row_order_names();
 
 struct PhysicsConfig {
   /// Physics time step, s, in (0, 0.02]. 1/500 s, chosen by the convergence study
@@ -20,6 +31,14 @@ struct PhysicsConfig {
   /// on (convergence study); the skid turn's mean yaw keeps rising with them (0.522, 0.539,
   /// 0.557 rad at 25, 50, 100), so 50 stays.
   int solver_iterations = 50;
+  /// The row order of each solver sweep. A skid turn rests on ~50 contacts of the tracks and
+  /// flippers, a statically indeterminate support, and the order decides its solution:
+  /// normals_first does not converge with iterations (spin yaw 0.520-0.583 rad over 25-200),
+  /// interleaved does (0.543-0.548 over 25-100), to a value of its own; the LiDAR stairs' stalls
+  /// are 3 of 200 with the one and 16 with the other (src/sim/README.md). A model choice to
+  /// vary in a sensitivity study ({choice: [normals_first, interleaved]}); normals_first is the
+  /// default every record was made with.
+  SolverRowOrder solver_row_order = SolverRowOrder::kNormalsFirst;
   double erp = 0.2;           ///< contact error reduction, in [0, 1]
   bool split_impulse = true;  ///< position correction without adding energy
   /// Contacts penetrating deeper than this are pushed out by split impulse (positions only);

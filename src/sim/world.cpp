@@ -196,6 +196,9 @@ void World::Impl::build(const terrain::TerrainMesh& terrain, const core::Pose& X
   info.m_splitImpulsePenetrationThreshold = -config.split_impulse_threshold_m;
   info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_USE_2_FRICTION_DIRECTIONS |
                       SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
+  if (config.solver_row_order == SolverRowOrder::kInterleaved) {
+    info.m_solverMode |= SOLVER_INTERLEAVE_CONTACT_AND_FRICTION_CONSTRAINTS;
+  }
   audit = EnergyAudit({config.energy_window_s, config.energy_tolerance_J});
   belt_params = {config.slip_threshold_mps, config.cross_slip_friction_scale};
   terrain_collision =

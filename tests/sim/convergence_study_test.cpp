@@ -230,6 +230,26 @@ TEST(ConvergenceStudy, SpinYawAcrossSolverIterations) {
   EXPECT_LT(std::abs(rows[1].mean - rows[2].mean), 0.01);
 }
 
+TEST(ConvergenceStudy, SpinYawAcrossSolverIterationsInterleaved) {
+  // With each contact's friction rows solved right after its normal row the skid turn
+  // converges with iterations (measured: 0.5432, 0.5443, 0.5481 rad at 25, 50, 100 iterations,
+  // 1/500 s, 128 starts; 0.552 at 200 with 32), and with the rate (0.5486, 0.5463, 0.5443 rad
+  // at 1/200, 1/400, 1/500 s). Not the default: its value is the order's (a random order
+  // converges to 0.60) and it moves the LiDAR stairs' verdicts (src/sim/README.md).
+  PhysicsConfig interleaved;
+  interleaved.solver_row_order = SolverRowOrder::kInterleaved;
+  const int default_iterations = PhysicsConfig{}.solver_iterations;
+  std::vector<SpinYaw> rows;
+  for (int iterations : {default_iterations / 2, default_iterations, 2 * default_iterations}) {
+    PhysicsConfig config = interleaved;
+    config.solver_iterations = iterations;
+    rows.push_back(spin_yaw(config));
+    print_spin(std::to_string(iterations).c_str(), rows.back());
+  }
+  EXPECT_LT(std::abs(rows[1].mean - rows[2].mean), 0.01);
+  EXPECT_LT(std::abs(rows[0].mean - rows[1].mean), 0.01);
+}
+
 robot::RobotModel scaled_mass(double factor) {
   robot::RobotModel m = crawler();
   for (auto& link : m.links) {

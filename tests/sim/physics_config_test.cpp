@@ -17,6 +17,21 @@ TEST(PhysicsConfig, Defaults) {
   EXPECT_EQ(c.solver_iterations, 50);
   EXPECT_DOUBLE_EQ(c.belt_friction, 0.8);
   EXPECT_TRUE(c.belt_model);
+  EXPECT_EQ(c.solver_row_order, SolverRowOrder::kNormalsFirst);
+}
+
+TEST(PhysicsConfig, ReadsTheSolverRowOrderByName) {
+  EXPECT_EQ(read("solver_row_order: interleaved\n").solver_row_order, SolverRowOrder::kInterleaved);
+  EXPECT_EQ(read("solver_row_order: normals_first\n").solver_row_order,
+            SolverRowOrder::kNormalsFirst);
+  try {
+    read("solver_row_order: random\n");
+    FAIL() << "an unknown order was accepted";
+  } catch (const core::ConfigError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("solver_row_order"), std::string::npos) << message;
+    EXPECT_NE(message.find("interleaved"), std::string::npos) << message;  // names the choices
+  }
 }
 
 TEST(PhysicsConfig, ReadsAndChecksRanges) {

@@ -61,6 +61,25 @@ TEST(World, TheBeltDriveForceLimitCapsTraction) {
   EXPECT_NEAR(limited, 200.0 / mass_kg, 0.15 * 200.0 / mass_kg) << "two sides of 100 N";
 }
 
+TEST(World, SolverRowOrderReachesTheSolver) {
+  // A spin in place rests on an indeterminate support, whose solution the row order decides
+  // (src/sim/README.md): the yaw after 3 s differs between the orders by 0.02 rad.
+  auto spin_yaw = [](SolverRowOrder order) {
+    PhysicsConfig config;
+    config.solver_row_order = order;
+    World world(crawler(), testing::flat(), config, start_pose());
+    world.set_velocity_command(0.0, 0.5);
+    world.advance(3.0);
+    return testing::yaw_of(world.X_WR());
+  };
+  const double normals_first = spin_yaw(SolverRowOrder::kNormalsFirst);
+  const double interleaved = spin_yaw(SolverRowOrder::kInterleaved);
+  std::printf("spin yaw after 3 s: normals first %.4f, interleaved %.4f rad\n", normals_first,
+              interleaved);
+  EXPECT_GT(std::abs(interleaved - normals_first), 0.01);
+  EXPECT_NEAR(interleaved, 0.55, 0.05);  // the commanded 1.5 rad less the belts' skid
+}
+
 TEST(World, ZeroCommandDoesNotCreep) {
   PhysicsConfig config;
   World world(crawler(), testing::flat(), config, start_pose());
