@@ -1,11 +1,9 @@
 #include "sim/physics_config.hpp"
 
-namespace crawlbench::sim {
+#include <string>
+#include <vector>
 
-const std::vector<std::string>& solver_row_order_names() {
-  static const std::vector<std::string> names = {"normals_first", "interleaved"};
-  return names;
-}
+namespace crawlbench::sim {
 
 PhysicsConfig read_physics_config(const core::ConfigNode& node) {
   using core::Range;
@@ -13,12 +11,12 @@ PhysicsConfig read_physics_config(const core::ConfigNode& node) {
   node.read("dt_s", c.dt_s, Range::left_open(0.0, 0.02));
   node.read("gravity_mps2", c.gravity_mps2, Range::closed(0.0, 50.0));
   node.read("solver_iterations", c.solver_iterations, Range::closed(1, 1000));
-  const std::vector<std::string>& orders = solver_row_order_names();
-  std::string order = orders[static_cast<size_t>(c.solver_row_order)];
-  node.read_choice("solver_row_order", order, orders);
-  for (size_t i = 0; i < orders.size(); ++i) {
-    if (orders[i] == order) c.solver_row_order = static_cast<SolverRowOrder>(i);
-  }
+  static const std::vector<std::string> kOrders = {"normals_first", "interleaved"};
+  std::string order =
+      c.solver_row_order == SolverRowOrder::kInterleaved ? "interleaved" : "normals_first";
+  node.read_choice("solver_row_order", order, kOrders);
+  c.solver_row_order =
+      order == "interleaved" ? SolverRowOrder::kInterleaved : SolverRowOrder::kNormalsFirst;
   node.read("erp", c.erp, Range::closed(0.0, 1.0));
   node.read("split_impulse", c.split_impulse);
   node.read("split_impulse_threshold_m", c.split_impulse_threshold_m, Range::closed(0.0, 0.1));

@@ -2,9 +2,6 @@
 /// Physics settings of a world: time step, gravity, solver, contact and friction parameters,
 /// and the limits beyond which a world counts as diverged.
 
-#include <string>
-#include <vector>
-
 #include "core/config_reader.hpp"
 
 namespace crawlbench::sim {
@@ -14,8 +11,6 @@ enum class SolverRowOrder {
   kNormalsFirst,  ///< "normals_first": every contact's normal row, then every friction row
   kInterleaved,   ///< "interleaved": each contact's friction rows right after its normal row
 };
-/// The names of SolverRowOrder in configs, in its order.
-const std::vector<std::string>& solver_row_order_names();
 
 struct PhysicsConfig {
   /// Physics time step, s, in (0, 0.02]. 1/500 s, chosen by the convergence study

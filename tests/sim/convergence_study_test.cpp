@@ -140,12 +140,13 @@ auto across_rates(Measure measure, Print print) {
   return rows;
 }
 
-/// The same at the default dt for each solver iteration count.
+/// The same at `base`'s dt (the default's unless given) for each solver iteration count.
 template <class Measure, class Print>
-auto across_iterations(std::initializer_list<int> counts, Measure measure, Print print) {
+auto across_iterations(std::initializer_list<int> counts, Measure measure, Print print,
+                       const PhysicsConfig& base = {}) {
   std::vector<decltype(measure(PhysicsConfig{}))> rows;
   for (int iterations : counts) {
-    PhysicsConfig config;
+    PhysicsConfig config = base;
     config.solver_iterations = iterations;
     rows.push_back(measure(config));
     print(std::to_string(iterations).c_str(), rows.back());
@@ -239,13 +240,9 @@ TEST(ConvergenceStudy, SpinYawAcrossSolverIterationsInterleaved) {
   PhysicsConfig interleaved;
   interleaved.solver_row_order = SolverRowOrder::kInterleaved;
   const int default_iterations = PhysicsConfig{}.solver_iterations;
-  std::vector<SpinYaw> rows;
-  for (int iterations : {default_iterations / 2, default_iterations, 2 * default_iterations}) {
-    PhysicsConfig config = interleaved;
-    config.solver_iterations = iterations;
-    rows.push_back(spin_yaw(config));
-    print_spin(std::to_string(iterations).c_str(), rows.back());
-  }
+  const std::vector<SpinYaw> rows =
+      across_iterations({default_iterations / 2, default_iterations, 2 * default_iterations},
+                        spin_yaw, print_spin, interleaved);
   EXPECT_LT(std::abs(rows[1].mean - rows[2].mean), 0.01);
   EXPECT_LT(std::abs(rows[0].mean - rows[1].mean), 0.01);
 }
