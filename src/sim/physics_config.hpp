@@ -12,6 +12,19 @@ enum class SolverRowOrder {
   kInterleaved,   ///< "interleaved": each contact's friction rows right after its normal row
 };
 
+/// How contacts resist penetration and how belts grip.
+enum class ContactModel {
+  /// "rigid": penetration is undone by split impulse and a gripping belt row is a velocity
+  /// constraint. The default every record was made with.
+  kRigid,
+  /// "compliant": every contact point is a spring and damper along its normal (Bullet's
+  /// implicit contact stiffness; split impulse off, so that k x depth carries the load), and a
+  /// gripping belt point slips at its friction force over belt_slip_damping_N_s_per_m. A
+  /// support of many points then has one solution, which the solver converges to
+  /// (src/sim/README.md, "A compliant contact model").
+  kCompliant,
+};
+
 struct PhysicsConfig {
   /// Physics time step, s, in (0, 0.02]. 1/500 s, chosen by the convergence study
   /// (tests/sim/convergence_study_test.cpp, label slow): at 1/500 vs 1/1000 the flat-drive,
@@ -34,8 +47,21 @@ struct PhysicsConfig {
   /// vary in a sensitivity study ({choice: [normals_first, interleaved]}); normals_first is the
   /// default every record was made with.
   SolverRowOrder solver_row_order = SolverRowOrder::kNormalsFirst;
-  double erp = 0.2;           ///< contact error reduction, in [0, 1]
-  bool split_impulse = true;  ///< position correction without adding energy
+  ContactModel contact_model = ContactModel::kRigid;
+  /// compliant: each contact point's normal stiffness, N/m, in (0, 1e8]. The crawler (461 N)
+  /// rests on about 40 points of its tracks and flippers, so 1e5 lets it sink about 0.1 mm.
+  double contact_stiffness_N_per_m = 1e5;
+  /// compliant: each contact point's normal damping, N s/m, in [0, 1e6].
+  double contact_damping_N_s_per_m = 1000.0;
+  /// compliant: a gripping belt point's force along the belt per m/s of slip (belt surface
+  /// against ground), below the Coulomb limit, N s/m, in (0, 1e7]. With the belts held on a
+  /// 20 deg slope the crawler creeps at 0.75 mm/s on 5000 (0.15 on 2e4); a softer grip slips
+  /// near slip_threshold_mps under traction, and a stiffer one needs more solver iterations.
+  double belt_slip_damping_N_s_per_m = 5000.0;
+  double erp = 0.2;  ///< contact error reduction, in [0, 1]
+  /// Position correction without adding energy. rigid only: a compliant contact's spring
+  /// does the correction (Bullet's stiffness under split impulse carried 1.3 times the weight).
+  bool split_impulse = true;
   /// Contacts penetrating deeper than this are pushed out by split impulse (positions only);
   /// shallower ones by Baumgarte (a velocity of erp * depth / dt, which adds kinetic energy:
   /// 2 m/s for 1 cm at 1 ms). Bullet's default is 0.04 m; 0 puts every penetrating contact on

@@ -44,6 +44,21 @@ BodyEnergy body_energy(const btRigidBody& rb, double gravity) {
   return e;
 }
 
+// The inverse of the mass a unit impulse along t at the point r from the body's centre of mass
+// meets (0 for a static body): 1/m + (r x t)' I^-1 (r x t).
+double inverse_mass_along(const btRigidBody* body, const btVector3& r, const btVector3& t) {
+  if (body == nullptr || body->getInvMass() <= 0) return 0.0;
+  const btVector3 r_x_t = r.cross(t);
+  return body->getInvMass() + r_x_t.dot(body->getInvInertiaTensorWorld() * r_x_t);
+}
+
+// A compliant contact: Bullet's implicit spring and damper along the normal.
+void make_compliant(btManifoldPoint& cp, const PhysicsConfig& config) {
+  cp.m_contactPointFlags |= BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING;
+  cp.m_combinedContactStiffness1 = config.contact_stiffness_N_per_m;
+  cp.m_combinedContactDamping1 = config.contact_damping_N_s_per_m;
+}
+
 // A contact of a belt piece near one of its seams takes the belt surface's normal there
 // (sim/belt_seams.hpp): the terrain's point stays, the penetration is measured along the new
 // normal and the robot's point moved to match, as TerrainCollision::fix_internal_edge does on
@@ -191,7 +206,8 @@ void World::Impl::build(const terrain::TerrainMesh& terrain, const core::Pose& X
   btContactSolverInfo& info = world->getSolverInfo();
   info.m_numIterations = config.solver_iterations;
   info.m_erp = config.erp;
-  info.m_splitImpulse = config.split_impulse ? 1 : 0;
+  const bool compliant = config.contact_model == ContactModel::kCompliant;
+  info.m_splitImpulse = config.split_impulse && !compliant ? 1 : 0;
   // Bullet compares the signed distance (negative inside) with this threshold.
   info.m_splitImpulsePenetrationThreshold = -config.split_impulse_threshold_m;
   info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_USE_2_FRICTION_DIRECTIONS |
@@ -215,6 +231,7 @@ void World::Impl::build(const terrain::TerrainMesh& terrain, const core::Pose& X
 }
 
 void World::Impl::prepare_contacts() {
+  const bool compliant = config.contact_model == ContactModel::kCompliant;
   const int n = dispatcher->getNumManifolds();
   for (int m = 0; m < n; ++m) {
     btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
@@ -236,6 +253,7 @@ void World::Impl::prepare_contacts() {
         cp.m_contactPointFlags &= ~BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
         cp.m_combinedFriction = config.loose_piece_friction;
         cp.m_combinedRestitution = 0.0;
+        if (compliant) make_compliant(cp, config);
       }
       continue;
     }
@@ -248,6 +266,7 @@ void World::Impl::prepare_contacts() {
     for (int p = 0; p < manifold->getNumContacts(); ++p) {
       btManifoldPoint& cp = manifold->getContactPoint(p);
       cp.m_combinedRestitution = config.restitution;
+      if (compliant) make_compliant(cp, config);
       const int child = robot0 ? cp.m_index0 : cp.m_index1;
       const ChildInfo* info = child >= 0 && child < static_cast<int>(body.children.size())
                                   ? &body.children[child]
@@ -299,6 +318,18 @@ void World::Impl::prepare_contacts() {
       }
       cp.m_lateralFrictionDir1 = d1;
       cp.m_lateralFrictionDir2 = d2;
+      if (compliant) {
+        // Bullet's solver holds a friction row at v_target - v = cfm * impulse / m_row, m_row
+        // the row's mass; the slip is to be force / damping, so cfm = 1 / (m_row^-1 * b * dt).
+        // One cfm serves both rows: row 1's (along the belt, or the slip), which drives.
+        const btVector3 p_other = robot0 ? cp.getPositionWorldOnB() : cp.getPositionWorldOnA();
+        const btVector3 t = d1.normalized();
+        const double inverse_mass =
+            inverse_mass_along(rb, p_robot - rb->getCenterOfMassPosition(), t) +
+            (other ? inverse_mass_along(other, p_other - other->getCenterOfMassPosition(), t)
+                   : 0.0);
+        cp.m_frictionCFM = 1.0 / (inverse_mass * config.belt_slip_damping_N_s_per_m * config.dt_s);
+      }
       const btVector3 u = to_bt(rows.target_velocity_W);
       cp.m_contactMotion1 = sign * u.dot(d1);
       cp.m_contactMotion2 = sign * u.dot(d2);

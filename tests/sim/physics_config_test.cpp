@@ -34,6 +34,35 @@ TEST(PhysicsConfig, ReadsTheSolverRowOrderByName) {
   }
 }
 
+TEST(PhysicsConfig, ReadsTheContactModelAndItsParameters) {
+  EXPECT_EQ(read("{}").contact_model, ContactModel::kRigid);
+  const PhysicsConfig c = read(
+      "contact_model: compliant\ncontact_stiffness_N_per_m: 2e5\n"
+      "contact_damping_N_s_per_m: 500\nbelt_slip_damping_N_s_per_m: 8000\n");
+  EXPECT_EQ(c.contact_model, ContactModel::kCompliant);
+  EXPECT_DOUBLE_EQ(c.contact_stiffness_N_per_m, 2e5);
+  EXPECT_DOUBLE_EQ(c.contact_damping_N_s_per_m, 500);
+  EXPECT_DOUBLE_EQ(c.belt_slip_damping_N_s_per_m, 8000);
+  EXPECT_FALSE(c.split_impulse) << "the springs correct penetration";
+  auto error_of = [](const std::string& text) {
+    try {
+      read(text);
+    } catch (const core::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  const std::string rigid_with_spring = error_of("contact_stiffness_N_per_m: 1e5\n");
+  EXPECT_NE(rigid_with_spring.find("contact_model: compliant only"), std::string::npos)
+      << rigid_with_spring;
+  const std::string split = error_of("contact_model: compliant\nsplit_impulse: true\n");
+  EXPECT_NE(split.find("split_impulse"), std::string::npos) << split;
+  const std::string zero = error_of("contact_model: compliant\ncontact_stiffness_N_per_m: 0\n");
+  EXPECT_NE(zero.find("contact_stiffness_N_per_m"), std::string::npos) << zero;
+  const std::string unknown = error_of("contact_model: soft\n");
+  EXPECT_NE(unknown.find("compliant"), std::string::npos) << unknown;  // names the choices
+}
+
 TEST(PhysicsConfig, ReadsAndChecksRanges) {
   PhysicsConfig c = read("dt_s: 0.002\nbelt_friction: 1.0\nsolver_iterations: 20\n");
   EXPECT_DOUBLE_EQ(c.dt_s, 0.002);

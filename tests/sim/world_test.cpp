@@ -80,6 +80,84 @@ TEST(World, SolverRowOrderReachesTheSolver) {
   EXPECT_NEAR(interleaved, 0.55, 0.05);  // the commanded 1.5 rad less the belts' skid
 }
 
+PhysicsConfig compliant_config() {
+  PhysicsConfig config;
+  config.contact_model = ContactModel::kCompliant;
+  config.split_impulse = false;
+  return config;
+}
+
+TEST(World, CompliantContactsCarryTheWeightOnTheirSprings) {
+  // At rest each contact point's spring holds k x depth: together the weight. (Bullet's
+  // stiffness under split impulse carried 1.3 times the weight: src/sim/README.md.)
+  const PhysicsConfig config = compliant_config();
+  World world(crawler(), testing::flat(), config, start_pose());
+  world.advance(2.0);
+  double spring_N = 0.0, impulse_N = 0.0;
+  for (const Contact& c : world.contacts()) {
+    spring_N += config.contact_stiffness_N_per_m * std::max(0.0, c.depth_m);
+    impulse_N += c.normal_impulse_Ns / config.dt_s;
+  }
+  const double weight_N = world.robot_mass_kg() * config.gravity_mps2;
+  std::printf("at rest on %zu points: springs %.1f N, normal forces %.1f N, weight %.1f N\n",
+              world.contacts().size(), spring_N, impulse_N, weight_N);
+  EXPECT_NEAR(spring_N, weight_N, 0.02 * weight_N);
+  EXPECT_NEAR(impulse_N, weight_N, 0.02 * weight_N);
+}
+
+TEST(World, CompliantSpinIsTheSameInEitherRowOrder) {
+  // The rigid support's solution is the row order's (SolverRowOrderReachesTheSolver: 0.02 rad
+  // apart); compliant contacts have one solution, whichever order the solver visits them in.
+  // Mean of 8 starts (one start's yaw scatters by 0.003 rad).
+  auto mean_spin_yaw = [](SolverRowOrder order) {
+    PhysicsConfig config = compliant_config();
+    config.solver_row_order = order;
+    double sum = 0.0;
+    for (int k = 0; k < 8; ++k) {
+      World world(crawler(), testing::flat(), config, start_pose(0.001 * k, 0.0, 0.01 * k));
+      world.set_velocity_command(0.0, 0.5);
+      world.advance(3.0);
+      sum += std::remainder(testing::yaw_of(world.X_WR()) - 0.01 * k, 2 * M_PI);
+    }
+    return sum / 8;
+  };
+  const double normals_first = mean_spin_yaw(SolverRowOrder::kNormalsFirst);
+  const double interleaved = mean_spin_yaw(SolverRowOrder::kInterleaved);
+  std::printf("compliant spin yaw after 3 s: normals first %.4f, interleaved %.4f rad\n",
+              normals_first, interleaved);
+  EXPECT_NEAR(interleaved, normals_first, 0.005);
+  EXPECT_NEAR(normals_first, 0.52, 0.05);
+}
+
+TEST(World, CompliantBeltsCreepOnASlopeAtTheirSlipDamping) {
+  // Held belts on a 20 deg ramp: the slope's pull is carried by the belt points' slip damping,
+  // so the robot creeps down, slowly. m g sin(20 deg) / (points x damping) is 0.57 mm/s; the
+  // crawler creeps at 0.75 (src/sim/README.md, "A compliant contact model").
+  const PhysicsConfig config = compliant_config();
+  const double slope = core::deg_to_rad(20);
+  const terrain::TerrainMesh ramp = testing::ramp(slope, -2.0, 2.0);
+  // On the ramp at x = 0.5 m, R's origin kRestHeight off the surface along its normal.
+  const core::Vec3 surface(0.5, 0.0, 2.5 * std::tan(slope));
+  const core::Vec3 normal(-std::sin(slope), 0.0, std::cos(slope));
+  World world(crawler(), ramp, config,
+              core::make_pose(surface + testing::kRestHeight * normal, 0.0, -slope, 0.0));
+  world.advance(1.0);
+  const core::Vec3 p0 = world.X_WR().translation();
+  world.advance(2.0);
+  const core::Vec3 step = world.X_WR().translation() - p0;
+  const double speed = step.norm() / 2.0;
+  int belt_points = 0;
+  for (const Contact& c : world.contacts()) {
+    belt_points += c.part == core::RobotPart::kMainBelt || c.part == core::RobotPart::kFlipperBelt;
+  }
+  const double per_point_model = world.robot_mass_kg() * config.gravity_mps2 * std::sin(slope) /
+                                 (belt_points * config.belt_slip_damping_N_s_per_m);
+  std::printf("creep on 20 deg: %.3f mm/s on %d belt points (per-point model %.3f mm/s)\n",
+              1e3 * speed, belt_points, 1e3 * per_point_model);
+  EXPECT_LT(step.x(), 0.0) << "down the slope";
+  EXPECT_LT(speed, 1e-3);
+}
+
 TEST(World, ZeroCommandDoesNotCreep) {
   PhysicsConfig config;
   World world(crawler(), testing::flat(), config, start_pose());
