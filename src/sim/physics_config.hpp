@@ -55,8 +55,9 @@ struct PhysicsConfig {
   double contact_damping_N_s_per_m = 1000.0;
   /// compliant: a gripping belt point's force along the belt per m/s of slip (belt surface
   /// against ground), below the Coulomb limit, N s/m, in (0, 1e7]. With the belts held on a
-  /// 20 deg slope the crawler creeps at 0.75 mm/s on 5000 (0.15 on 2e4); a softer grip slips
-  /// near slip_threshold_mps under traction, and a stiffer one needs more solver iterations.
+  /// 20 deg slope the crawler creeps at m g sin 20 deg / (points x this): 0.6 mm/s on 54 points.
+  /// Much softer grips slip near slip_threshold_mps under traction, where the belt model
+  /// switches between grip and slide.
   double belt_slip_damping_N_s_per_m = 5000.0;
   double erp = 0.2;  ///< contact error reduction, in [0, 1]
   /// Position correction without adding energy. rigid only: a compliant contact's spring

@@ -21,6 +21,7 @@
 #include "sim/belt_seams.hpp"
 #include "sim/bullet_convert.hpp"
 #include "sim/energy_audit.hpp"
+#include "sim/friction_solver.hpp"
 #include "sim/joint_servo.hpp"
 #include "sim/robot_bodies.hpp"
 #include "sim/terrain_collision.hpp"
@@ -42,14 +43,6 @@ BodyEnergy body_energy(const btRigidBody& rb, double gravity) {
                        I.z() * w_local.z() * w_local.z());
   e.potential_J = m * gravity * rb.getCenterOfMassPosition().z();
   return e;
-}
-
-// The inverse of the mass a unit impulse along t at the point r from the body's centre of mass
-// meets (0 for a static body): 1/m + (r x t)' I^-1 (r x t).
-double inverse_mass_along(const btRigidBody* body, const btVector3& r, const btVector3& t) {
-  if (body == nullptr || body->getInvMass() <= 0) return 0.0;
-  const btVector3 r_x_t = r.cross(t);
-  return body->getInvMass() + r_x_t.dot(body->getInvInertiaTensorWorld() * r_x_t);
 }
 
 // A compliant contact: Bullet's implicit spring and damper along the normal.
@@ -148,7 +141,7 @@ struct World::Impl {
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
-  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+  std::unique_ptr<CompliantFrictionSolver> solver;
   std::unique_ptr<DynamicsWorld> world;
 
   std::array<double, 4> flipper_targets = {0, 0, 0, 0};
@@ -192,7 +185,7 @@ void World::Impl::build(const terrain::TerrainMesh& terrain, const core::Pose& X
   collision_config = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
-  solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+  solver = std::make_unique<CompliantFrictionSolver>();
   world = std::make_unique<DynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
                                           collision_config.get(), this);
   world->setGravity(btVector3(0, 0, -config.gravity_mps2));
@@ -251,6 +244,7 @@ void World::Impl::prepare_contacts() {
       for (int p = 0; p < manifold->getNumContacts(); ++p) {
         btManifoldPoint& cp = manifold->getContactPoint(p);
         cp.m_contactPointFlags &= ~BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+        cp.m_frictionCFM = 0.0;
         cp.m_combinedFriction = config.loose_piece_friction;
         cp.m_combinedRestitution = 0.0;
         if (compliant) make_compliant(cp, config);
@@ -285,6 +279,7 @@ void World::Impl::prepare_contacts() {
       }
       if (!belt) {
         cp.m_contactPointFlags &= ~BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+        cp.m_frictionCFM = 0.0;  // a belt point's, should it have been one
         cp.m_contactMotion1 = 0;
         cp.m_contactMotion2 = 0;
         cp.m_combinedFriction = config.hull_friction;
@@ -318,18 +313,8 @@ void World::Impl::prepare_contacts() {
       }
       cp.m_lateralFrictionDir1 = d1;
       cp.m_lateralFrictionDir2 = d2;
-      if (compliant) {
-        // Bullet's solver holds a friction row at v_target - v = cfm * impulse / m_row, m_row
-        // the row's mass; the slip is to be force / damping, so cfm = 1 / (m_row^-1 * b * dt).
-        // One cfm serves both rows: row 1's (along the belt, or the slip), which drives.
-        const btVector3 p_other = robot0 ? cp.getPositionWorldOnB() : cp.getPositionWorldOnA();
-        const btVector3 t = d1.normalized();
-        const double inverse_mass =
-            inverse_mass_along(rb, p_robot - rb->getCenterOfMassPosition(), t) +
-            (other ? inverse_mass_along(other, p_other - other->getCenterOfMassPosition(), t)
-                   : 0.0);
-        cp.m_frictionCFM = 1.0 / (inverse_mass * config.belt_slip_damping_N_s_per_m * config.dt_s);
-      }
+      // The slip per impulse of CompliantFrictionSolver: slip = force / damping.
+      cp.m_frictionCFM = compliant ? 1.0 / (config.belt_slip_damping_N_s_per_m * config.dt_s) : 0.0;
       const btVector3 u = to_bt(rows.target_velocity_W);
       cp.m_contactMotion1 = sign * u.dot(d1);
       cp.m_contactMotion2 = sign * u.dot(d2);

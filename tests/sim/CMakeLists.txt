@@ -10,6 +10,7 @@ crawlbench_test(joint_stop_test SOURCES joint_stop_test.cpp DEPS crawlbench::sim
 crawlbench_test(terrain_collision_test SOURCES terrain_collision_test.cpp DEPS crawlbench::sim LABEL unit)
 crawlbench_test(joint_servo_test SOURCES joint_servo_test.cpp DEPS crawlbench::sim LABEL unit)
 crawlbench_test(belt_drive_test SOURCES belt_drive_test.cpp DEPS crawlbench::sim LABEL unit)
+crawlbench_test(friction_solver_test SOURCES friction_solver_test.cpp DEPS crawlbench::sim LABEL unit)
 crawlbench_test(robot_bodies_test SOURCES robot_bodies_test.cpp DEPS crawlbench::sim LABEL unit)
 crawlbench_test(hull_shape_test SOURCES hull_shape_test.cpp DEPS crawlbench::sim LABEL unit)
 crawlbench_test(belt_seams_test SOURCES belt_seams_test.cpp DEPS crawlbench::sim LABEL integration)

@@ -131,8 +131,7 @@ TEST(World, CompliantSpinIsTheSameInEitherRowOrder) {
 
 TEST(World, CompliantBeltsCreepOnASlopeAtTheirSlipDamping) {
   // Held belts on a 20 deg ramp: the slope's pull is carried by the belt points' slip damping,
-  // so the robot creeps down, slowly. m g sin(20 deg) / (points x damping) is 0.57 mm/s; the
-  // crawler creeps at 0.75 (src/sim/README.md, "A compliant contact model").
+  // so the robot creeps down at m g sin(20 deg) / (points x damping).
   const PhysicsConfig config = compliant_config();
   const double slope = core::deg_to_rad(20);
   const terrain::TerrainMesh ramp = testing::ramp(slope, -2.0, 2.0);
@@ -150,12 +149,28 @@ TEST(World, CompliantBeltsCreepOnASlopeAtTheirSlipDamping) {
   for (const Contact& c : world.contacts()) {
     belt_points += c.part == core::RobotPart::kMainBelt || c.part == core::RobotPart::kFlipperBelt;
   }
-  const double per_point_model = world.robot_mass_kg() * config.gravity_mps2 * std::sin(slope) /
-                                 (belt_points * config.belt_slip_damping_N_s_per_m);
-  std::printf("creep on 20 deg: %.3f mm/s on %d belt points (per-point model %.3f mm/s)\n",
-              1e3 * speed, belt_points, 1e3 * per_point_model);
+  const double expected = world.robot_mass_kg() * config.gravity_mps2 * std::sin(slope) /
+                          (belt_points * config.belt_slip_damping_N_s_per_m);
+  std::printf("creep on 20 deg: %.3f mm/s on %d belt points, expected %.3f mm/s\n", 1e3 * speed,
+              belt_points, 1e3 * expected);
   EXPECT_LT(step.x(), 0.0) << "down the slope";
-  EXPECT_LT(speed, 1e-3);
+  EXPECT_NEAR(speed, expected, 0.1 * expected);
+}
+
+TEST(World, CompliantRobotAtRestIsStill) {
+  // Bullet's own friction mixing over-relaxes a row by 1 + c x m_row (sim/friction_solver.hpp):
+  // with it the crawler at rest on flat ground jittered at 0.6 mm/s rms.
+  World world(crawler(), testing::flat(), compliant_config(), start_pose());
+  world.advance(1.0);
+  double sum2 = 0.0;
+  const int steps = 500;
+  for (int k = 0; k < steps; ++k) {
+    world.step();
+    sum2 += world.twist().v_W.squaredNorm();
+  }
+  const double rms = std::sqrt(sum2 / steps);
+  std::printf("speed at rest: %.4f mm/s rms\n", 1e3 * rms);
+  EXPECT_LT(rms, 5e-5);
 }
 
 TEST(World, ZeroCommandDoesNotCreep) {
