@@ -21,7 +21,6 @@ void limit_belt_drive_force(std::vector<BeltPoint>& belt_points, double limit_Ns
     btManifoldPoint& cp = *b.point;
     cp.m_lateralFrictionDir1 *= s;
     cp.m_contactMotion1 *= s;
-    cp.m_appliedImpulseLateral1 /= s;
   }
 }
 

@@ -300,17 +300,8 @@ void World::Impl::prepare_contacts() {
       const BeltRows rows = belt_rows(contact, belt_params);
       const btVector3 d1 = to_bt(rows.row1_W);
       const btVector3 d2 = to_bt(rows.row2_W);
-      if (contact.had_rows) {
-        // Warm start: carry the friction impulse of the last step over to the new directions
-        // (a row with direction D and impulse L applies L * D).
-        const btVector3 impulse = cp.m_appliedImpulseLateral1 * cp.m_lateralFrictionDir1 +
-                                  cp.m_appliedImpulseLateral2 * cp.m_lateralFrictionDir2;
-        cp.m_appliedImpulseLateral1 = impulse.dot(d1) / d1.length2();
-        cp.m_appliedImpulseLateral2 = d2.length2() > 1e-12 ? impulse.dot(d2) / d2.length2() : 0;
-      } else {
-        cp.m_appliedImpulseLateral1 = 0;
-        cp.m_appliedImpulseLateral2 = 0;
-      }
+      // (No friction impulse to carry over: Bullet 3.24 starts every friction row from 0, and
+      // warm-starting the belt rows changed nothing measured: src/sim/README.md.)
       cp.m_lateralFrictionDir1 = d1;
       cp.m_lateralFrictionDir2 = d2;
       // The slip per impulse of CompliantFrictionSolver: slip = force / damping.
