@@ -15,39 +15,39 @@ enum class SolverRowOrder {
 /// How contacts resist penetration and how belts grip.
 enum class ContactModel {
   /// "rigid": penetration is undone by split impulse and a gripping belt row is a velocity
-  /// constraint. The default every record was made with.
+  /// constraint. The model of every record before 2026-12-25. The crawler's support of ~50
+  /// points is then statically indeterminate, and the solver's row order and iterations pick
+  /// its solution: a skid turn's yaw did not converge with either (src/sim/README.md).
   kRigid,
-  /// "compliant": every contact point is a spring and damper along its normal (Bullet's
-  /// implicit contact stiffness; split impulse off, so that k x depth carries the load), and a
-  /// gripping belt point slips at its friction force over belt_slip_damping_N_s_per_m. A
-  /// support of many points then has one solution, which the solver converges to
-  /// (src/sim/README.md, "A compliant contact model").
+  /// "compliant" (the default): every contact point is a spring and damper along its normal
+  /// (Bullet's implicit contact stiffness; split impulse off, so that k x depth carries the
+  /// load), and a gripping belt point slips at its force over belt_slip_damping_N_s_per_m
+  /// (CompliantFrictionSolver). The support then has one solution, which the solver converges
+  /// to with iterations and the rate (src/sim/README.md, "A compliant contact model").
   kCompliant,
 };
 
 struct PhysicsConfig {
   /// Physics time step, s, in (0, 0.02]. 1/500 s, chosen by the convergence study
-  /// (tests/sim/convergence_study_test.cpp, label slow): at 1/500 vs 1/1000 the flat-drive,
-  /// ramp and step-climb poses agree within 1 mm and 0.001 rad and climb times within 0.01 s
-  /// (tolerances 1 cm, 0.01 rad, 0.1 s), the step verdicts are the same, and the mean yaw of a
-  /// spin in place is 0.5369 vs 0.5379 rad (512 starts). 1/200 s holds the poses and climb
-  /// times too, but its spin reads 0.5208 against 0.5318 at 1/400 (beyond the 0.01 rad
-  /// tolerance), though the spin converges with no rate (0.5171 at 1/2000): src/sim/README.md.
+  /// (tests/sim/convergence_study_test.cpp, label slow), which holds there with either contact
+  /// model: poses within 1 cm and 0.01 rad, climb times within 0.1 s, the step verdicts the
+  /// same. With compliant contacts the mean yaw of a spin in place is 0.5143, 0.5126, 0.5123,
+  /// 0.5119, 0.5121 and 0.5125 rad from 1/200 to 1/4000 s (128 starts), so the rate no longer
+  /// moves it (rigid: 0.5208 to 0.5379, with no trend).
   double dt_s = 1.0 / 500.0;
   double gravity_mps2 = 9.81;  ///< magnitude along -z of W, m/s^2, in [0, 50]
-  /// Sequential-impulse iterations, in [1, 1000]. Poses, climb times and forces agree from 10
-  /// on (convergence study); the skid turn's mean yaw keeps rising with them (0.522, 0.539,
-  /// 0.557 rad at 25, 50, 100), so 50 stays.
+  /// Sequential-impulse iterations, in [1, 1000]. Compliant: the skid turn's mean yaw is
+  /// 0.5110, 0.5123 and 0.5124 rad at 25, 50 and 100 (128 starts; 1/200 s needs more than 25).
+  /// Rigid: it kept rising with them (0.522, 0.539, 0.557).
   int solver_iterations = 50;
-  /// The row order of each solver sweep. A skid turn rests on ~50 contacts of the tracks and
-  /// flippers, a statically indeterminate support, and the order decides its solution:
-  /// normals_first does not converge with iterations (spin yaw 0.520-0.583 rad over 25-200),
-  /// interleaved does (0.543-0.548 over 25-100), to a value of its own; the LiDAR stairs' stalls
-  /// are 3 of 200 with the one and 16 with the other (src/sim/README.md). A model choice to
-  /// vary in a sensitivity study ({choice: [normals_first, interleaved]}); normals_first is the
-  /// default every record was made with.
+  /// The row order of each solver sweep. With compliant contacts it does not matter (spin yaw
+  /// 0.5123 against 0.5126 rad at 50 iterations). With rigid ones the order decides the
+  /// indeterminate support's solution: normals_first does not converge with iterations (spin
+  /// yaw 0.520-0.583 rad over 25-200), interleaved does (0.543-0.548 over 25-100), to a value
+  /// of its own; the LiDAR stairs' stalls were 3 of 200 with the one and 16 with the other
+  /// (src/sim/README.md).
   SolverRowOrder solver_row_order = SolverRowOrder::kNormalsFirst;
-  ContactModel contact_model = ContactModel::kRigid;
+  ContactModel contact_model = ContactModel::kCompliant;
   /// compliant: each contact point's normal stiffness, N/m, in (0, 1e8]. The crawler (461 N)
   /// rests on about 40 points of its tracks and flippers, so 1e5 lets it sink about 0.1 mm.
   double contact_stiffness_N_per_m = 1e5;

@@ -100,15 +100,18 @@ TEST(BeltSeams, TheCrawlersTracksHaveTwoSeamsAndItsFlippersOne) {
 // (TerrainCollision::fix_internal_edge gave the face normal on a crease); what remains is
 // Bullet's: a persistent contact keeps the normal it was found with while the body pitches
 // over the crest (5.3° measured).
-TEST(BeltSeams, ATrackCrossingARidgeKeepsTheBeltsNormalAtItsSeamsAndOnTheCrest) {
+struct RidgeCrossing {
+  int at_seams = 0, elsewhere = 0;
+  double worst_at_seams_deg = 0.0, worst_elsewhere_deg = 0.0, final_x_m = 0.0;
+};
+
+RidgeCrossing cross_ridge(const PhysicsConfig& config) {
   const terrain::TerrainMesh ridge =
       testing::profile({{-4.0, 0.0}, {0.50, 0.0}, {0.52, 0.02}, {0.54, 0.0}, {4.0, 0.0}});
-  World world(testing::crawler(), ridge, PhysicsConfig{}, testing::start_pose(-0.3),
-              {1.0, 1.0, 1.0, 1.0});
+  World world(testing::crawler(), ridge, config, testing::start_pose(-0.3), {1.0, 1.0, 1.0, 1.0});
   world.advance(0.3);
   world.set_velocity_command(0.1, 0.0);
-  double worst_at_seams_deg = 0.0, worst_elsewhere_deg = 0.0;
-  int at_seams = 0, elsewhere = 0;
+  RidgeCrossing r;
   while (world.time_s() < 16.0) {
     world.step();
     const core::Pose X_RW = world.X_WR().inverse();
@@ -122,22 +125,38 @@ TEST(BeltSeams, ATrackCrossingARidgeKeepsTheBeltsNormalAtItsSeamsAndOnTheCrest) 
       if (std::abs(c.p_W.x() - 0.52) > 0.003 || c.p_W.z() < 0.017) continue;
       const double deg = core::rad_to_deg(std::acos(std::min(1.0, c.n_W.dot(z_W))));
       if (std::abs(std::abs(p_R.x()) - 0.075) < 0.005) {
-        ++at_seams;
-        worst_at_seams_deg = std::max(worst_at_seams_deg, deg);
+        ++r.at_seams;
+        r.worst_at_seams_deg = std::max(r.worst_at_seams_deg, deg);
       } else {
-        ++elsewhere;
-        worst_elsewhere_deg = std::max(worst_elsewhere_deg, deg);
+        ++r.elsewhere;
+        r.worst_elsewhere_deg = std::max(r.worst_elsewhere_deg, deg);
       }
     }
   }
+  r.final_x_m = world.X_WR().translation().x();
   std::printf(
       "ridge: loaded contacts on the flat bottom at the crest: %d at seams, worst %.2f "
       "deg off the body's z; %d elsewhere, worst %.2f deg; final x %.3f\n",
-      at_seams, worst_at_seams_deg, elsewhere, worst_elsewhere_deg, world.X_WR().translation().x());
-  EXPECT_GT(world.X_WR().translation().x(), 0.75);  // the whole track has crossed the crest
-  EXPECT_GT(at_seams, 0);
-  EXPECT_LT(worst_at_seams_deg, 1.0);
-  EXPECT_LT(worst_elsewhere_deg, 10.0);
+      r.at_seams, r.worst_at_seams_deg, r.elsewhere, r.worst_elsewhere_deg, r.final_x_m);
+  return r;
+}
+
+TEST(BeltSeams, ATrackCrossingARidgeKeepsTheBeltsNormalAtItsSeamsAndOnTheCrest) {
+  // Rigid contacts, whose points fall on the seams as the track passes the crest.
+  PhysicsConfig rigid;
+  rigid.contact_model = ContactModel::kRigid;
+  const RidgeCrossing r = cross_ridge(rigid);
+  EXPECT_GT(r.final_x_m, 0.75);  // the whole track has crossed the crest
+  EXPECT_GT(r.at_seams, 0);
+  EXPECT_LT(r.worst_at_seams_deg, 1.0);
+  EXPECT_LT(r.worst_elsewhere_deg, 10.0);
+  // Compliant contacts sink 0.1 mm and Bullet keeps other points: none within 5 mm of a seam
+  // on the crest (measured), so only the rest is checked.
+  const RidgeCrossing c = cross_ridge(PhysicsConfig{});
+  EXPECT_GT(c.final_x_m, 0.75);
+  EXPECT_GT(c.elsewhere, 0);
+  EXPECT_LT(c.worst_at_seams_deg, 1.0);
+  EXPECT_LT(c.worst_elsewhere_deg, 10.0);
 }
 
 }  // namespace

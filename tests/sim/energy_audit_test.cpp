@@ -209,6 +209,7 @@ TEST(EnergyAuditPhysics, CatchesABrokenContact) {
   // Started 3 cm inside the ground with Baumgarte correction for every penetration (split
   // impulse off): the solver pushes the robot out at erp * depth / dt = 6 m/s. A launch.
   PhysicsConfig config;
+  config.contact_model = ContactModel::kRigid;
   config.split_impulse = false;
   World world(crawler(), testing::flat(), config, start_pose(0, 0, 0, -0.03));
   const AuditRun r = audit_run(world, 1.0, "robot started 3 cm inside the ground, Baumgarte");
@@ -217,10 +218,12 @@ TEST(EnergyAuditPhysics, CatchesABrokenContact) {
   const std::string text = world.describe(world.energy_audit().injections().front());
   std::printf("%s\n", text.c_str());
   EXPECT_NE(text.find("base_link"), std::string::npos);
-  // The same start with split impulse for every penetration (the default) is pushed out
+  // The same start with rigid contacts and split impulse for every penetration is pushed out
   // without being thrown: it gains the potential energy of the 3 cm the position correction
   // lifts it (unpaid, so the audit sees it), and no kinetic energy.
-  World fixed(crawler(), testing::flat(), PhysicsConfig{}, start_pose(0, 0, 0, -0.03));
+  PhysicsConfig rigid;
+  rigid.contact_model = ContactModel::kRigid;
+  World fixed(crawler(), testing::flat(), rigid, start_pose(0, 0, 0, -0.03));
   const AuditRun pushed = audit_run(fixed, 1.0, "the same with split impulse");
   EXPECT_GT(pushed.largest_J, 0.8 * crawler_weight_drop(0.03));
   EXPECT_LT(pushed.largest_J, 1.05 * crawler_weight_drop(0.03));

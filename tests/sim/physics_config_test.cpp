@@ -35,7 +35,9 @@ TEST(PhysicsConfig, ReadsTheSolverRowOrderByName) {
 }
 
 TEST(PhysicsConfig, ReadsTheContactModelAndItsParameters) {
-  EXPECT_EQ(read("{}").contact_model, ContactModel::kRigid);
+  EXPECT_EQ(read("{}").contact_model, ContactModel::kCompliant);
+  EXPECT_EQ(read("contact_model: rigid\n").contact_model, ContactModel::kRigid);
+  EXPECT_TRUE(read("contact_model: rigid\n").split_impulse);
   const PhysicsConfig c = read(
       "contact_model: compliant\ncontact_stiffness_N_per_m: 2e5\n"
       "contact_damping_N_s_per_m: 500\nbelt_slip_damping_N_s_per_m: 8000\n");
@@ -52,7 +54,8 @@ TEST(PhysicsConfig, ReadsTheContactModelAndItsParameters) {
     }
     return std::string("(accepted)");
   };
-  const std::string rigid_with_spring = error_of("contact_stiffness_N_per_m: 1e5\n");
+  const std::string rigid_with_spring =
+      error_of("contact_model: rigid\ncontact_stiffness_N_per_m: 1e5\n");
   EXPECT_NE(rigid_with_spring.find("contact_model: compliant only"), std::string::npos)
       << rigid_with_spring;
   const std::string split = error_of("contact_model: compliant\nsplit_impulse: true\n");

@@ -62,10 +62,12 @@ TEST(World, TheBeltDriveForceLimitCapsTraction) {
 }
 
 TEST(World, SolverRowOrderReachesTheSolver) {
-  // A spin in place rests on an indeterminate support, whose solution the row order decides
-  // (src/sim/README.md): the yaw after 3 s differs between the orders by 0.02 rad.
+  // With rigid contacts a spin in place rests on an indeterminate support, whose solution the
+  // row order decides (src/sim/README.md): the yaw after 3 s differs between the orders by
+  // 0.02 rad.
   auto spin_yaw = [](SolverRowOrder order) {
     PhysicsConfig config;
+    config.contact_model = ContactModel::kRigid;
     config.solver_row_order = order;
     World world(crawler(), testing::flat(), config, start_pose());
     world.set_velocity_command(0.0, 0.5);
