@@ -5,14 +5,13 @@ namespace crawlbench::sim {
 void make_friction_row_compliant(btSolverConstraint& row, double slip_per_impulse_s_per_kg) {
   if (!(row.m_jacDiagABInv > 0) || !(slip_per_impulse_s_per_kg > 0)) return;
   // Bullet set m_jacDiagABInv = 1 / m_row^-1 (relaxation 1) and m_rhs = m_jacDiagABInv x the
-  // velocity error; the mixing is in the row's own units, so a row of direction s t has a
-  // damping of s^2 b along t.
-  const double mixing = slip_per_impulse_s_per_kg;
-  const double inverse_mass = 1.0 / row.m_jacDiagABInv;
-  const double regularized = 1.0 / (inverse_mass + mixing);
+  // velocity error. c is in the row's own units, so a row of direction s t has a damping of
+  // s^2 b along t.
+  const double c = slip_per_impulse_s_per_kg;
+  const double regularized = 1.0 / (1.0 / row.m_jacDiagABInv + c);
   row.m_rhs *= regularized / row.m_jacDiagABInv;
   row.m_jacDiagABInv = regularized;
-  row.m_cfm = mixing * regularized;
+  row.m_cfm = c * regularized;
 }
 
 void CompliantFrictionSolver::convertContacts(btPersistentManifold** manifolds, int count,

@@ -156,6 +156,9 @@ struct World::Impl {
   double actuator_work = 0.0;
   EnergyAudit audit;
   BeltContactParams belt_params;
+  // CompliantFrictionSolver's slip per impulse at a belt point (m/s per N s: slip = force /
+  // belt_slip_damping_N_s_per_m), 0 with rigid contacts.
+  double belt_slip_per_impulse = 0.0;
 
   std::array<double, 2> belt_speed = {0, 0};          // actual, m/s
   std::array<double, 2> belt_speed_command = {0, 0};  // commanded, m/s
@@ -210,6 +213,8 @@ void World::Impl::build(const terrain::TerrainMesh& terrain, const core::Pose& X
   }
   audit = EnergyAudit({config.energy_window_s, config.energy_tolerance_J});
   belt_params = {config.slip_threshold_mps, config.cross_slip_friction_scale};
+  belt_slip_per_impulse =
+      compliant ? 1.0 / (config.belt_slip_damping_N_s_per_m * config.dt_s) : 0.0;
   terrain_collision =
       std::make_unique<TerrainCollision>(terrain, config.collision_margin_m, *world);
   pd_period_steps = joint_pd_period_steps(model.config.joint_pd.rate_hz, config.dt_s);
@@ -304,8 +309,7 @@ void World::Impl::prepare_contacts() {
       // warm-starting the belt rows changed nothing measured: src/sim/README.md.)
       cp.m_lateralFrictionDir1 = d1;
       cp.m_lateralFrictionDir2 = d2;
-      // The slip per impulse of CompliantFrictionSolver: slip = force / damping.
-      cp.m_frictionCFM = compliant ? 1.0 / (config.belt_slip_damping_N_s_per_m * config.dt_s) : 0.0;
+      cp.m_frictionCFM = belt_slip_per_impulse;
       const btVector3 u = to_bt(rows.target_velocity_W);
       cp.m_contactMotion1 = sign * u.dot(d1);
       cp.m_contactMotion2 = sign * u.dot(d2);
