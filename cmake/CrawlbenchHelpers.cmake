@@ -7,10 +7,11 @@ function(crawlbench_library name)
   target_link_libraries(crawlbench_${name} PUBLIC ${ARG_DEPS} PRIVATE crawlbench_options)
 endfunction()
 
-# crawlbench_test(NAME SOURCE LABEL DEPS ...): one line per test program; LABEL is unit,
-# integration or slow. Tests find the repository's data through CRAWLBENCH_SOURCE_DIR.
+# crawlbench_test(NAME SOURCES ... [LABEL l] [TIMEOUT s] [SERIAL] DEPS ...): one line per test
+# program; LABEL is unit, integration or slow. Tests find the repository's data through
+# CRAWLBENCH_SOURCE_DIR.
 function(crawlbench_test name)
-  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "LABEL;TIMEOUT" "SOURCES;DEPS" ${ARGN})
   if(NOT ARG_LABEL)
     set(ARG_LABEL unit)
   endif()
@@ -27,8 +28,13 @@ function(crawlbench_test name)
   endif()
   # Sanitized builds run slower; a test's TIMEOUT property wins over `ctest --timeout`.
   math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * ${CRAWLBENCH_TEST_TIMEOUT_FACTOR}")
+  # SERIAL: tests that time the machine run alone, not beside ctest -j's other tests.
+  set(serial_property "")
+  if(ARG_SERIAL)
+    set(serial_property RUN_SERIAL TRUE)
+  endif()
   gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
-                       DISCOVERY_TIMEOUT 60)
+                       ${serial_property} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # crawlbench_benchmark(NAME SOURCES ... DEPS ...): a Google Benchmark program under tests/bench.

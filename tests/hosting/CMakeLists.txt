@@ -23,8 +23,9 @@ crawlbench_test(external_suite_test SOURCES external_suite_test.cpp LABEL integr
   DEPS nlohmann_json::nlohmann_json)
 add_dependencies(external_suite_test crawlbench)
 # The compute gate on real physics: the example plugin with more work per tick, gated
-# against a baseline run; and under a busy neighbour on the same core (taskset).
-crawlbench_test(compute_gate_test SOURCES compute_gate_test.cpp LABEL integration
+# against a baseline run; and under a busy neighbour on the same core (taskset). Serial: with
+# ctest -j's other tests as neighbours its timings flaked (failed once in many runs).
+crawlbench_test(compute_gate_test SOURCES compute_gate_test.cpp LABEL integration SERIAL
   DEPS nlohmann_json::nlohmann_json)
 add_dependencies(compute_gate_test crawlbench leveling_plugin_module)
 target_compile_definitions(compute_gate_test PRIVATE
