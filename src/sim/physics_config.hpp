@@ -37,8 +37,11 @@ struct PhysicsConfig {
   double dt_s = 1.0 / 500.0;
   double gravity_mps2 = 9.81;  ///< magnitude along -z of W, m/s^2, in [0, 50]
   /// Sequential-impulse iterations, in [1, 1000]. Compliant: the skid turn's mean yaw is
-  /// 0.5110, 0.5123 and 0.5124 rad at 25, 50 and 100 (128 starts; 1/200 s needs more than 25).
-  /// Rigid: it kept rising with them (0.522, 0.539, 0.557).
+  /// 0.5110, 0.5123 and 0.5124 rad at 25, 50 and 100 (128 starts; 1/200 s needs more than 25),
+  /// but held belts' creep on a 20 deg slope, a quasi-static slip the Gauss-Seidel sweeps
+  /// resolve last, is 0.472, 0.568, 0.605, 0.615 and 0.603 mm/s at 25, 30, 35, 50 and 200
+  /// (model 0.584): 25 fail World.CompliantBeltsCreepOnASlopeAtTheirSlipDamping
+  /// (src/sim/README.md). Rigid: the yaw kept rising with them (0.522, 0.539, 0.557).
   int solver_iterations = 50;
   /// The row order of each solver sweep. With compliant contacts it does not matter (spin yaw
   /// 0.5123 against 0.5126 rad at 50 iterations). With rigid ones the order decides the

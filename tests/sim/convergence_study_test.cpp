@@ -188,8 +188,9 @@ TEST(ConvergenceStudy, DtVersusHalfDt) {
 
 TEST(ConvergenceStudy, SolverIterationsVersusTwice) {
   // The same manoeuvres at the default dt with fewer and more sequential-impulse iterations:
-  // poses, climb times and forces agree at 10 iterations already. The skid turn needs more
-  // (SpinYawAcrossSolverIterations).
+  // climb times and forces agree from 10 iterations, poses within 1 cm from 20 (ramp x 1.4220,
+  // 1.4347, 1.4361, 1.4372, 1.4376, 1.4382 m at 10, 20, 25, 30, 50, 100). The skid turn has a
+  // test of its own (SpinYawAcrossSolverIterations).
   print_header("iters");
   const int default_iterations = PhysicsConfig{}.solver_iterations;
   const std::vector<Metrics> rows = across_iterations(
@@ -205,25 +206,20 @@ void print_spin(const char* label, const SpinYaw& s) {
 }
 
 TEST(ConvergenceStudy, SpinYawAcrossRates) {
-  // Measured at 128 starts with the belts' seams corrected: 0.5208, 0.5316, 0.5339, 0.5353,
-  // 0.5252, 0.5412 rad at 1/200, 1/400, 1/500, 1/1000, 1/2000, 1/4000 s (standard errors
-  // 0.0013-0.0022); at 512 starts 0.5208, 0.5271 (1/300), 0.5318, 0.5369, 0.5379, 0.5171 from
-  // 1/200 to 1/2000 s: no convergence, and 1/200 s as the default would fail here (0.011
-  // against 1/400) though 1/1000 against 1/2000 differ by 0.021. The turn rests on ~50 contacts, a
-  // statically indeterminate support: how the weight is shared among them, and so the skid torque,
-  // is the solver's choice and depends on its history. With Bullet's warm-start factor at 1 instead
-  // of 0.85 the spread between starts is smaller, but the rates still differ (0.4917, 0.4864,
-  // 0.4753 at 1/500-1/2000) and the turn is 10 % slower.
+  // Compliant contacts, 128 starts (standard errors 0.0002): 0.5143, 0.5126, 0.5123, 0.5119,
+  // 0.5121, 0.5125 rad at 1/200, 1/400, 1/500, 1/1000, 1/2000, 1/4000 s and 50 iterations. With
+  // rigid contacts the turn converged with no rate (0.5208-0.5412, src/sim/README.md): its ~50
+  // contacts are a statically indeterminate support, and how the weight was shared among them,
+  // and so the skid torque, was the solver's choice.
   const std::vector<SpinYaw> rows = across_rates(spin_yaw, print_spin);
   // The default dt against half of it.
   EXPECT_LT(std::abs(rows[default_rate_row()].mean - rows[default_rate_row() + 1].mean), 0.01);
 }
 
 TEST(ConvergenceStudy, SpinYawAcrossSolverIterations) {
-  // Known to fail (issue 18): the skid turn does not converge with iterations. Measured at
-  // 1/1000 s and 128 starts: 0.5219, 0.5394, 0.5566 rad at 25, 50, 100 iterations (50 against
-  // 100: 0.017); at 32 starts, 0.480 at 10 and 0.518-0.522 at 15-30. The spread between starts
-  // grows with them (sd 0.016, 0.026, 0.036 rad).
+  // Compliant contacts at 1/500 s, 128 starts: 0.5110, 0.5123, 0.5124 rad at 25, 50, 100
+  // iterations; 12 are too few (0.540). Rigid contacts did not converge (0.522, 0.539, 0.557 at
+  // 25, 50, 100, 1/1000 s): this test failed with them.
   const int default_iterations = PhysicsConfig{}.solver_iterations;
   const std::vector<SpinYaw> rows = across_iterations(
       {default_iterations / 2, default_iterations, 2 * default_iterations}, spin_yaw, print_spin);
@@ -232,11 +228,11 @@ TEST(ConvergenceStudy, SpinYawAcrossSolverIterations) {
 }
 
 TEST(ConvergenceStudy, SpinYawAcrossSolverIterationsInterleaved) {
-  // With each contact's friction rows solved right after its normal row the skid turn
-  // converges with iterations (measured: 0.5432, 0.5443, 0.5481 rad at 25, 50, 100 iterations,
-  // 1/500 s, 128 starts; 0.552 at 200 with 32), and with the rate (0.5486, 0.5463, 0.5443 rad
-  // at 1/200, 1/400, 1/500 s). Not the default: its value is the order's (a random order
-  // converges to 0.60) and it moves the LiDAR stairs' verdicts (src/sim/README.md).
+  // Each contact's friction rows solved right after its normal row: with compliant contacts
+  // the order does not move the turn (0.5109, 0.5126, 0.5125 rad at 25, 50, 100 iterations,
+  // against 0.5110, 0.5123, 0.5124 in the default order; 12 are too few in either, 0.540).
+  // With rigid contacts it converged too, to a value of its own (0.543-0.548), and moved the
+  // LiDAR stairs' verdicts (src/sim/README.md).
   PhysicsConfig interleaved;
   interleaved.solver_row_order = SolverRowOrder::kInterleaved;
   const int default_iterations = PhysicsConfig{}.solver_iterations;
