@@ -305,8 +305,8 @@ void World::Impl::prepare_contacts() {
       const BeltRows rows = belt_rows(contact, belt_params);
       const btVector3 d1 = to_bt(rows.row1_W);
       const btVector3 d2 = to_bt(rows.row2_W);
-      // (No friction impulse to carry over: Bullet 3.24 starts every friction row from 0, and
-      // warm-starting the belt rows changed nothing measured: src/sim/README.md.)
+      // Bullet 3.24 starts every friction row from 0. Warm-starting the belt rows changes nothing
+      // at 50 iterations; it matters below (src/sim/README.md, "Fewer iterations").
       cp.m_lateralFrictionDir1 = d1;
       cp.m_lateralFrictionDir2 = d2;
       cp.m_frictionCFM = belt_slip_per_impulse;

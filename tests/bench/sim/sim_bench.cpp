@@ -69,7 +69,8 @@ void BM_Steps(benchmark::State& state) {
 }
 
 // Args: terrain, belt model, driving, solver iterations, steps per simulated second (1/dt).
-// Driving at the default iterations (25 since 2026-12-25) and at 50, the default before.
+// Driving at the default 50 iterations and at 25, the lever measured in src/sim/README.md
+// ("Fewer iterations").
 BENCHMARK(BM_Steps)
     ->ArgsProduct({{kFlat, kStep, kRubble}, {1, 0}, {0}, {50}, {500}})
     ->ArgsProduct({{kFlat, kStep, kRubble}, {1}, {1}, {25, 50}, {500, 1000}})
